@@ -1,18 +1,25 @@
 """Campbell diagram over a speed grid with mode tracking, and critical speeds (1X crossings).
 
-Branches are followed from speed to speed by the modal assurance criterion (MAC) of the complex
-eigenvectors, separately for forward and backward whirl, with an optimal assignment
-(scipy.optimize.linear_sum_assignment), so crossing branches keep their identity. A critical
-speed is where a branch's natural frequency equals the spin speed; it is bracketed on the grid
-and refined by the secant method on fresh eigen solves (each step picks the mode by MAC).
+Two ways to the same branches (method="auto" takes the first and falls back to the second):
+* "reduced": a reduced basis and continuation of each branch from speed to speed
+  (rotor_opt.reduced), verified against the full model; the matrices are evaluated once for a
+  dry rotor, in one mapped call over the speeds for a coupled one;
+* "dense": a full complex eigen solve per speed; branches followed by the modal assurance
+  criterion (MAC) of the eigenvectors, per whirl direction, with an optimal assignment
+  (scipy.optimize.linear_sum_assignment), so crossing branches keep their identity.
+A critical speed is where a branch's natural frequency equals the spin speed; it is bracketed on
+the grid and refined by the Illinois method, each evaluation picking the branch's mode by MAC.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from .modal import eigen_solve, modes_from_eigen
+from .model import check_gap_residual
+from .reduced import MIN_MAC, ReductionFailed, Structure, branches, full_rqi_step
 
 
 @dataclass(frozen=True)
@@ -29,6 +36,8 @@ class CampbellResult:
     decay_rates: np.ndarray  # 1/s, shape (S, B)
     whirl: tuple  # per branch
     critical_speeds: tuple
+    method: str = "dense"  # "reduced" or "dense" (module docstring)
+    error_estimate: float = 0.0  # reduced: largest relative eigenvalue error estimate
 
     def as_dict(self):
         return {"speeds_rad_s": self.speeds.tolist(),
@@ -36,7 +45,8 @@ class CampbellResult:
                               "decay_rate_1_s": self.decay_rates[:, b].tolist()}
                              for b, w in enumerate(self.whirl)],
                 "critical_speeds": [{"speed_rad_s": c.speed_rad_s, "branch": c.branch,
-                                     "whirl": c.whirl} for c in self.critical_speeds]}
+                                     "whirl": c.whirl} for c in self.critical_speeds],
+                "method": self.method, "error_estimate": self.error_estimate}
 
 
 def mac(a, b):
@@ -55,12 +65,95 @@ def _solve(model, speed, parameters):
     return modes_from_eigen(values, vectors, model.node_positions)
 
 
-def campbell(model, speeds, n_modes=6, parameters=None, critical=True) -> CampbellResult:
-    """Track the lowest `n_modes` forward and `n_modes` backward branches over `speeds` (rad/s)."""
+def campbell(model, speeds, n_modes=6, parameters=None, critical=True,
+             method="auto") -> CampbellResult:
+    """Track the lowest `n_modes` forward and `n_modes` backward branches over `speeds` (rad/s).
+
+    method: "auto", "reduced" or "dense" (module docstring). "reduced" raises
+    rotor_opt.reduced.ReductionFailed where "auto" falls back to "dense".
+    """
+    if method not in ("auto", "reduced", "dense"):
+        raise ValueError(f"method must be 'auto', 'reduced' or 'dense', got {method!r}")
+    speeds = np.asarray(speeds, dtype=float)
+    if method != "dense" and len(speeds) >= 2 and np.all(np.diff(speeds) > 0):
+        try:
+            return _campbell_reduced(model, speeds, n_modes, parameters, critical)
+        except ReductionFailed:
+            if method == "reduced":
+                raise
+    return _campbell_dense(model, speeds, n_modes, parameters, critical)
+
+
+def _parameters(model, parameters):
+    return parameters if isinstance(parameters, np.ndarray) else \
+        model.parameter_vector(parameters)
+
+
+# Above this many complex DOFs the reduced path works on sparse (banded) matrices.
+SPARSE_DOFS = 160
+
+
+def structures_over(model, speeds, parameters=None):
+    """The model's M, C, G, K, Cr: one Structure for a dry rotor (speed-free matrices), else one
+    per speed from a single mapped call of the model's CasADi function. Dense arrays, or
+    scipy.sparse CSC above SPARSE_DOFS (never densified)."""
+    p = _parameters(model, parameters)
+    sparse = model.n_dof > SPARSE_DOFS
+
+    def convert(A):
+        A = ca.DM(A)
+        return A.sparse() if sparse else np.array(A)
+
+    if model.coupling == "dry":
+        return [Structure(*(convert(A) for A in model.function(0.0, p)[:5]))]
+    try:
+        out = model.function.map(len(speeds))(ca.DM(speeds).T,
+                                              ca.repmat(ca.DM(p), 1, len(speeds)))
+    except RuntimeError:  # a failing speed: found and reported by the per-speed call
+        out = None
+    if out is None or len(out) < 6:
+        for w in speeds:
+            model.matrices(w, p)  # raises ConvergenceError at the failing speed
+        raise RuntimeError("mapped evaluation of the model failed")
+    for w, r in zip(speeds, np.array(out[5]).ravel()):
+        check_gap_residual(float(r), w)
+    n = model.n_dof
+    blocks = [convert(out[k]) for k in range(5)]
+    return [Structure(*(A[:, s * n:(s + 1) * n] for A in blocks)) for s in range(len(speeds))]
+
+
+def _campbell_reduced(model, speeds, n_modes, parameters, critical):
+    structures = structures_over(model, speeds, parameters)
+    found = branches(structures, speeds, n_modes)
+    frequencies = np.abs(found.eigenvalues.imag)
+    crossings = ()
+    if critical:
+        def evaluate(b, s, w):  # the branch's eigenvalue at w, started from the grid at s, s+1
+            t = (w - speeds[s]) / (speeds[s + 1] - speeds[s])
+            guess = (1 - t) * found.vectors[s, :, b] + t * found.vectors[s + 1, :, b]
+            lam = (1 - t) * found.eigenvalues[s, b] + t * found.eigenvalues[s + 1, b]
+            structure = structures[0] if len(structures) == 1 else \
+                structures_over(model, [w], parameters)[0]
+            x = guess[:, None] / np.linalg.norm(guess)
+            for _ in range(3):  # RQI converges cubically: a step that moved lambda by < 1e-4
+                value, x = full_rqi_step(structure, w, np.array([lam]), x)  # is exact
+                moved, lam = abs(value[0] - lam), value[0]
+                if moved <= 1e-4 * abs(lam):
+                    break
+            if abs(np.vdot(guess, x[:, 0])) ** 2 / np.vdot(guess, guess).real < MIN_MAC:
+                raise ReductionFailed(f"branch {b} lost at {w:.6g} rad/s")
+            return abs(lam.imag)
+        crossings = _critical_speeds(speeds, frequencies, evaluate)
+    return CampbellResult(speeds=speeds, frequencies=frequencies,
+                          decay_rates=found.eigenvalues.real, whirl=found.whirl,
+                          critical_speeds=tuple(crossings), method="reduced",
+                          error_estimate=found.error_estimate)
+
+
+def _campbell_dense(model, speeds, n_modes, parameters, critical):
     # Imported here: scipy.optimize costs 0.5 s of the CLI's cold start.
     from scipy.optimize import linear_sum_assignment
 
-    speeds = np.asarray(speeds, dtype=float)
     whirls = ("forward",) * n_modes + ("backward",) * n_modes
     frequencies = np.full((len(speeds), 2 * n_modes), np.nan)
     decay = np.full_like(frequencies, np.nan)
@@ -91,15 +184,25 @@ def campbell(model, speeds, n_modes=6, parameters=None, critical=True) -> Campbe
             previous[whirl] = [m for m in chosen if m is not None]
             column += n_modes
         vectors_by_branch.append(branch_vectors)
-    crossings = _critical_speeds(model, speeds, frequencies, whirls, vectors_by_branch,
-                                 parameters) if critical else ()
+    crossings = ()
+    if critical:
+        def evaluate(b, s, w):
+            reference = vectors_by_branch[s].get(b)
+            modes = [m for m in _solve(model, w, parameters) if m.whirl == whirls[b]]
+            if reference is not None:
+                scores = mac(reference[:, None], np.column_stack([m.vector for m in modes]))[0]
+                return modes[int(np.argmax(scores))].frequency_rad_s
+            return min(modes, key=lambda m: abs(m.frequency_rad_s - w)).frequency_rad_s
+        crossings = _critical_speeds(speeds, frequencies, evaluate)
     return CampbellResult(speeds=speeds, frequencies=frequencies, decay_rates=decay,
-                          whirl=whirls, critical_speeds=tuple(crossings))
+                          whirl=whirls, critical_speeds=tuple(crossings), method="dense")
 
 
-def _critical_speeds(model, speeds, frequencies, whirls, vectors_by_branch, parameters,
-                     tolerance=1e-10, max_iter=30):
+def _critical_speeds(speeds, frequencies, evaluate, tolerance=1e-10, max_iter=30):
+    """1X crossings W_b(w) = w bracketed on the grid; evaluate(b, s, w) -> W_b(w)."""
     found = []
+    whirls = ("forward",) * (frequencies.shape[1] // 2) + \
+        ("backward",) * (frequencies.shape[1] // 2)
     for b, whirl in enumerate(whirls):
         g = frequencies[:, b] - speeds
         for s in range(len(speeds) - 1):
@@ -107,28 +210,22 @@ def _critical_speeds(model, speeds, frequencies, whirls, vectors_by_branch, para
                 continue
             if g[s] == 0 and s > 0:
                 continue  # counted at the previous interval
-            reference = vectors_by_branch[s].get(b)
-            found.append(CriticalSpeed(
-                _refine(model, speeds[s], speeds[s + 1], g[s], g[s + 1], reference, whirl,
-                        parameters, tolerance, max_iter), b, whirl))
+            speed = _refine(lambda w: evaluate(b, s, w) - w, speeds[s], speeds[s + 1], g[s],
+                            g[s + 1], tolerance, max_iter)
+            found.append(CriticalSpeed(speed, b, whirl))
     found.sort(key=lambda c: c.speed_rad_s)
     return found
 
 
-def _refine(model, a, b, ga, gb, reference, whirl, parameters, tolerance, max_iter):
-    """Illinois (regula falsi) on W(w) - w, following the branch by MAC; keeps the bracket."""
+def _refine(g, a, b, ga, gb, tolerance, max_iter):
+    """Illinois (regula falsi) on g(w) = W(w) - w; keeps the bracket."""
     if ga == 0:
         return float(a)
     side = 0
+    w = b
     for _ in range(max_iter):
         w = b - gb * (b - a) / (gb - ga)
-        modes = [m for m in _solve(model, w, parameters) if m.whirl == whirl]
-        if reference is not None:
-            scores = mac(reference[:, None], np.column_stack([m.vector for m in modes]))[0]
-            mode = modes[int(np.argmax(scores))]
-        else:
-            mode = min(modes, key=lambda m: abs(m.frequency_rad_s - w))
-        gw = mode.frequency_rad_s - w
+        gw = g(w)
         if abs(gw) <= tolerance * max(w, 1.0) or abs(b - a) <= tolerance * max(w, 1.0):
             return float(w)
         if gw * gb < 0:

@@ -1,0 +1,367 @@
+"""The lowest branches of eq. (2)'s eigenproblem over a speed range, by a reduced basis and
+continuation: the fast path of rotor_opt.campbell (derivation and measurements:
+docs/performance.md).
+
+    T(lambda, w) y = [lambda^2 M + lambda (C - i w G) + K - i w Cr] y = 0    (eq. 2, free)
+
+Why: a Campbell diagram wants a few low branches at many speeds; a dense complex eigen solve of
+the 2n state matrix costs O(n^3) per speed and returns all 2n modes.
+
+1. Basis W (real, orthonormal, m << n columns): the p lowest undamped modes at rest,
+   K phi = w^2 M phi, augmented by their static responses to the gyroscopic, damping and
+   circulatory forces, S^-1 [G, C, Cr] Phi with S = K + s M (modal truncation augmentation,
+   Dickens, Nakagawa & Wittbrodt 1997), compressed by an SVD.
+2. Galerkin projection W^T T W: a QEP of size m. M, C, G, K, Cr are real symmetric in Genta's
+   complex coordinates, so T is complex symmetric (T^T = T): the left eigenvector (y^T T = 0)
+   equals the right one, and a Ritz value is accurate to the square of the basis error.
+3. Continuation from speed to speed: predictor = linear extrapolation of (lambda, y);
+   corrector = Rayleigh quotient iteration for a complex-symmetric QEP: lambda = the root of
+   y^T T(lambda) y = 0 nearest to the prediction, then y <- T(lambda)^-1 T_lambda(lambda) y
+   (Lancaster 1966; Ruhe 1973, SIAM J. Numer. Anal. 10; locally cubic). A step whose vector
+   turns (MAC < MIN_MAC to the previous speed) or whose branches meet is redone by a dense eigen
+   solve of the small reduced problem, with MAC assignment.
+4. Verification: at the first, middle and last speed every Ritz pair takes one such step on the
+   FULL model; the change of lambda estimates its error (the step converges cubically). Above
+   `rtol` the corrected full vectors join the basis and the branches are recomputed, at most
+   MAX_ROUNDS times; then ReductionFailed tells the caller to use dense solves.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+RTOL = 1e-8  # accepted relative eigenvalue error estimate at the check speeds
+MAX_ROUNDS = 4
+MIN_MAC = 0.5  # between the vectors of one branch at neighbouring speeds
+STEP_TOL = 1e-5  # an RQI step that moved lambda by more than this (relative) is repeated
+MAX_STEPS = 4
+STRIDE = 6  # speeds continued in sequence; those between are solved in one batch
+SVD_DROP = 1e-10  # basis directions below this fraction of the largest singular value
+NON_OSCILLATING = 1e-9  # |Im lambda| / max |lambda| below which a mode has no whirl (modal.py)
+
+
+class ReductionFailed(RuntimeError):
+    """The reduced basis did not verify; the caller falls back to dense eigen solves."""
+
+
+@dataclass(frozen=True)
+class Branches:
+    speeds: np.ndarray  # rad/s, (S,)
+    eigenvalues: np.ndarray  # (S, B) complex
+    vectors: np.ndarray  # (S, n, B) complex full-space vectors, unit 2-norm
+    whirl: tuple  # per branch, "forward" or "backward"
+    basis_size: int
+    error_estimate: float  # largest relative change of lambda in the full-model check step
+    rounds: int  # basis enrichments needed
+
+
+@dataclass(frozen=True)
+class Structure:
+    """M, C, G, K, Cr (real symmetric, dense or scipy.sparse) at one speed."""
+
+    M: object
+    C: object
+    G: object
+    K: object
+    Cr: object
+
+    def stack(self):
+        return (self.M, self.C, self.G, self.K, self.Cr)
+
+
+def is_symmetric(structure, tol=1e-12):
+    for A in structure.stack():
+        size = abs(A).max() if A.shape[0] else 0.0
+        asymmetry = abs(A - A.T).max() if A.shape[0] else 0.0
+        if asymmetry > tol * max(size, 1e-300):
+            return False
+    return True
+
+
+def reduction_basis(structure, n_modes, extra=2):
+    """Orthonormal real basis (n, m): p = n_modes + extra undamped modes and their
+    gyroscopic / damping / circulatory static corrections (module docstring, step 1)."""
+    M, C, G, K, Cr = structure.stack()
+    n = M.shape[0]
+    p = min(n - 1, n_modes + extra)
+    if hasattr(M, "tocsc"):  # sparse, banded: shift-invert Lanczos and a sparse LU, O(n)
+        from scipy.sparse.linalg import eigsh, splu
+
+        # Around a negative shift K + M is positive definite even for a free rotor.
+        w2, phi = eigsh(K.tocsc(), k=p, M=M.tocsc(), sigma=-1.0, which="LM")
+        order = np.argsort(w2)
+        w2, phi = w2[order], phi[:, order]
+        shift = max(abs(w2[0]), 1e-4 * abs(w2[-1]), 1e-12)
+        solve = splu((K + shift * M).tocsc()).solve
+    else:
+        w2, phi = scipy.linalg.eigh(K, M, subset_by_index=[0, p - 1])
+        # Shift: S = K + s M is positive definite for a free rotor too (K >= 0, M > 0).
+        shift = max(abs(w2[0]), 1e-4 * abs(w2[-1]), 1e-12)
+        factor = scipy.linalg.cho_factor(K + shift * M)
+        solve = lambda b: scipy.linalg.cho_solve(factor, b)  # noqa: E731
+    columns = [phi] + [solve(np.asarray(A @ phi)) for A in (G, C, Cr) if abs(A).max() > 0]
+    return _orthonormal(np.hstack(columns))
+
+
+def _orthonormal(columns, keep=None):
+    columns = columns / np.maximum(np.linalg.norm(columns, axis=0), 1e-300)
+    if keep is not None:
+        columns = columns - keep @ (keep.T @ columns)
+        columns = columns[:, np.linalg.norm(columns, axis=0) > 1e-8]
+        if not columns.shape[1]:
+            return keep
+        columns = np.hstack([keep, columns / np.linalg.norm(columns, axis=0)])
+    U, s, _ = np.linalg.svd(columns, full_matrices=False)
+    return U[:, s > SVD_DROP * s[0]]
+
+
+def _dense(A):
+    return A.toarray() if hasattr(A, "toarray") else np.asarray(A)
+
+
+class _Reduced:
+    """W^T [M, C, G, K, Cr] W at every speed (one set when the matrices are speed-free)."""
+
+    def __init__(self, W, structures):
+        self.W = W
+        self.per_speed = len(structures) > 1
+        self.Q = np.array([[W.T @ (A @ W) for A in s.stack()] for s in structures])  # (S|1,5,m,m)
+
+    def at(self, s):
+        """(5, m, m) at speed index s, or (N, 5, m, m) for an index array (one per column)."""
+        if np.ndim(s):
+            return self.Q[np.asarray(s)] if self.per_speed else self.Q[0]
+        return self.Q[s if self.per_speed else 0]
+
+
+def _apply(Q, Y):
+    """[M, C, G, K, Cr] @ y for each column y of Y: (5, m, N)."""
+    return Q @ Y if Q.ndim == 3 else np.einsum("nkij,jn->kin", Q, Y)
+
+
+def _pencil(Q, lam, speed):
+    """T(lambda) = lambda^2 M + lambda (C - i w G) + K - i w Cr per column, as one product."""
+    ones = np.ones_like(lam)
+    coefficients = np.stack([lam * lam, lam, -1j * speed * lam, ones, -1j * speed * ones], 1)
+    m = Q.shape[-1]
+    if Q.ndim == 3:
+        T = coefficients @ Q.reshape(5, -1)
+    else:
+        T = np.einsum("nk,nkx->nx", coefficients, Q.reshape(len(lam), 5, -1))
+    return T.reshape(len(lam), m, m)
+
+
+def _rayleigh(P, Y, speed, guess):
+    """Root of y^T T(lambda) y = 0 nearest to `guess`, per column; P = [M, C, G, K, Cr] @ Y."""
+    a = np.sum(Y[None] * P, axis=1)  # (5, B)
+    a2, a1, a0 = a[0], a[1] - 1j * speed * a[2], a[3] - 1j * speed * a[4]
+    root = np.sqrt(a1 * a1 - 4 * a2 * a0)
+    r1, r2 = (-a1 + root) / (2 * a2), (-a1 - root) / (2 * a2)
+    return np.where(np.abs(r1 - guess) <= np.abs(r2 - guess), r1, r2)
+
+
+def _solve(pencil, lam, rhs):
+    """Columns of T(lambda_j)^-1 rhs_j; a shift that hits an eigenvalue to the last digit makes
+    T exactly singular, and is moved by a relative 1e-12 (harmless for inverse iteration)."""
+    try:
+        return np.linalg.solve(pencil(lam), rhs.T[:, :, None])[:, :, 0].T
+    except np.linalg.LinAlgError:
+        return np.linalg.solve(pencil(lam * (1 + 1e-12)), rhs.T[:, :, None])[:, :, 0].T
+
+
+def _rqi(Q, speed, lam, Y, previous=None):
+    """RQI steps (module docstring, step 3) for the columns of Y; Q (5, m, m) or one per column
+    (N, 5, m, m), speed a scalar or one per column. Returns (lambda, Y, converged)."""
+    P = _apply(Q, Y)
+    lam = _rayleigh(P, Y, speed, lam)
+    for _ in range(MAX_STEPS):
+        rhs = 2 * lam * P[0] + P[1] - 1j * speed * P[2]
+        Y = _solve(lambda shift: _pencil(Q, shift, speed), lam, rhs)
+        if previous is not None:  # continuous phase, for the interpolation between speeds
+            Y = Y * (np.sum(previous * Y.conj(), axis=0) / np.sum(np.abs(Y) ** 2, axis=0))
+        Y = Y / np.linalg.norm(Y, axis=0)
+        P = _apply(Q, Y)
+        new = _rayleigh(P, Y, speed, lam)
+        moved = np.abs(new - lam) <= STEP_TOL * np.abs(new)
+        lam = new
+        if moved.all():
+            return lam, Y, True
+    return lam, Y, bool(np.all(np.isfinite(lam)))
+
+
+def _dense_reduced_eig(Q, speed):
+    m = Q.shape[-1]
+    Mi = np.linalg.inv(Q[0])
+    state = np.zeros((2 * m, 2 * m), dtype=complex)
+    state[:m, m:] = np.eye(m)
+    state[m:, :m] = -Mi @ (Q[3] - 1j * speed * Q[4])
+    state[m:, m:] = -Mi @ (Q[1] - 1j * speed * Q[2])
+    values, vectors = np.linalg.eig(state)
+    vectors = vectors[:m]
+    return values, vectors / np.linalg.norm(vectors, axis=0)
+
+
+def _lowest(values, whirl, count):
+    scale = max(float(np.max(np.abs(values))), 1.0)
+    oscillating = np.abs(values.imag) > NON_OSCILLATING * scale
+    sign = values.imag > 0 if whirl == "forward" else values.imag < 0
+    index = np.flatnonzero(oscillating & sign)
+    return index[np.argsort(np.abs(values[index].imag), kind="stable")][:count]
+
+
+def _assign(values, vectors, previous_Y, whirls, n_modes):
+    """Dense fallback at one speed: per whirl, the branches' previous vectors matched to the
+    n_modes + 2 lowest candidates by MAC (optimal assignment)."""
+    from scipy.optimize import linear_sum_assignment
+
+    lam = np.empty(len(whirls), dtype=complex)
+    Y = np.empty((vectors.shape[0], len(whirls)), dtype=complex)
+    for whirl in ("forward", "backward"):
+        columns = [b for b, w in enumerate(whirls) if w == whirl]
+        if not columns:
+            continue
+        candidates = _lowest(values, whirl, n_modes + 2)
+        if len(candidates) < len(columns):
+            raise ReductionFailed(f"fewer than {len(columns)} {whirl} modes in the basis")
+        A, B = previous_Y[:, columns], vectors[:, candidates]
+        score = np.abs(A.conj().T @ B) ** 2
+        rows, cols = linear_sum_assignment(-score)
+        for r, c in zip(rows, cols):
+            lam[columns[r]] = values[candidates[c]]
+            Y[:, columns[r]] = vectors[:, candidates[c]]
+    return lam, Y
+
+
+def _continue(reduced, speeds, n_modes):
+    """Eigenvalues (S, B) and reduced vectors (S, m, B) along the branches: continuation over
+    every STRIDE-th speed, then all speeds between in one batched RQI step from the linear
+    interpolation of their neighbours (a speed that fails the checks is redone in sequence)."""
+    whirls = ("forward",) * n_modes + ("backward",) * n_modes
+    values, vectors = _dense_reduced_eig(reduced.at(0), speeds[0])
+    start = np.concatenate([_lowest(values, "forward", n_modes),
+                            _lowest(values, "backward", n_modes)])
+    if len(start) < 2 * n_modes:
+        raise ReductionFailed("the basis holds fewer low modes than asked for")
+    S, B = len(speeds), 2 * n_modes
+    lams = np.empty((S, B), dtype=complex)
+    Ys = np.empty((S, vectors.shape[0], B), dtype=complex)
+    # Polished by RQI: the dense solve of a badly scaled state matrix loses the low modes'
+    # digits (absolute error ~ eps * highest frequency^2 of the basis).
+    lams[0], Ys[0], _ = _rqi(reduced.at(0), speeds[0], values[start], vectors[:, start])
+    anchors = sorted(set(range(0, S, STRIDE)) | {S - 1})
+    for k in range(1, len(anchors)):
+        _step(reduced, speeds, lams, Ys, anchors[k], anchors[max(k - 2, 0)], anchors[k - 1],
+              whirls, n_modes)
+    between = np.array([s for s in range(S) if s not in set(anchors)], dtype=int)
+    if len(between):
+        upper = np.searchsorted(anchors, between)
+        a0, a1 = np.asarray(anchors)[upper - 1], np.asarray(anchors)[upper]
+        t = ((speeds[between] - speeds[a0]) / (speeds[a1] - speeds[a0]))[:, None]
+        guess_lam = ((1 - t) * lams[a0] + t * lams[a1]).ravel()
+        guess_Y = (1 - t[:, None]) * Ys[a0] + t[:, None] * Ys[a1]  # (N, m, B)
+        guess_Y = np.moveaxis(guess_Y, 0, 1).reshape(guess_Y.shape[1], -1)  # (m, N*B)
+        guess_Y = guess_Y / np.linalg.norm(guess_Y, axis=0)
+        column_speed = np.repeat(speeds[between], B)
+        lam, Y, _ = _rqi(reduced.at(np.repeat(between, B)), column_speed, guess_lam, guess_Y,
+                         previous=guess_Y)
+        lams[between] = lam.reshape(-1, B)
+        Ys[between] = np.moveaxis(Y.reshape(Y.shape[0], -1, B), 1, 0)
+        ok = _continuous(lam.reshape(-1, B), Y.reshape(Y.shape[0], -1, B),
+                         guess_Y.reshape(Y.shape[0], -1, B), whirls)
+        for s in between[~ok]:
+            _step(reduced, speeds, lams, Ys, s, max(s - 2, 0), s - 1, whirls, n_modes)
+    return lams, Ys, whirls
+
+
+def _step(reduced, speeds, lams, Ys, s, before, last, whirls, n_modes):
+    """Continue the branches from speed index `last` (and `before`, for the predictor) to s."""
+    if before != last:
+        step = (speeds[s] - speeds[last]) / (speeds[last] - speeds[before])
+        guess_lam = lams[last] + step * (lams[last] - lams[before])
+        guess_Y = Ys[last] + step * (Ys[last] - Ys[before])
+    else:
+        guess_lam, guess_Y = lams[last], Ys[last]
+    guess_Y = guess_Y / np.linalg.norm(guess_Y, axis=0)
+    lam, Y, ok = _rqi(reduced.at(s), speeds[s], guess_lam, guess_Y, previous=Ys[last])
+    if not ok or not _continuous(lam, Y, Ys[last], whirls):
+        values, vectors = _dense_reduced_eig(reduced.at(s), speeds[s])
+        lam, Y = _assign(values, vectors, Ys[last], whirls, n_modes)
+        lam, Y, _ = _rqi(reduced.at(s), speeds[s], lam, Y, previous=Ys[last])
+    lams[s], Ys[s] = lam, Y
+
+
+def _continuous(lam, Y, previous, whirls):
+    """Whether each speed's step kept its branches: lam (..., B), Y and previous (m, ..., B).
+    Every vector stays close to its predecessor (MAC), keeps its whirl, and no two branches
+    fall on one eigenvalue."""
+    mac = np.abs(np.sum(previous.conj() * Y, axis=0)) ** 2
+    forward = np.array([w == "forward" for w in whirls])
+    gaps = np.abs(lam[..., :, None] - lam[..., None, :])
+    gaps[..., np.arange(len(whirls)), np.arange(len(whirls))] = np.inf
+    ok = (np.all(mac >= MIN_MAC, axis=-1) & np.all((lam.imag > 0) == forward, axis=-1)
+          & np.all(gaps > 1e-7 * np.abs(lam)[..., :, None], axis=(-2, -1)))
+    return ok if ok.ndim else bool(ok)
+
+
+def full_rqi_step(structure, speed, lam, X):
+    """One RQI step on the full model for the columns of X (n, B): (lambda, corrected X)."""
+    A = structure.stack()
+    P = np.array([_dense(Ai @ X) for Ai in A])
+    lam = _rayleigh(P, X, speed, lam)
+    D = structure.C - 1j * speed * structure.G
+    Kc = structure.K - 1j * speed * structure.Cr
+    rhs = 2 * lam * P[0] + P[1] - 1j * speed * P[2]
+    if hasattr(structure.M, "tocsc"):
+        from scipy.sparse.linalg import splu
+
+        Z = np.column_stack([splu((l * l * structure.M + l * D + Kc).tocsc()).solve(rhs[:, b])
+                             for b, l in enumerate(lam)])
+    else:
+        def pencil(shift):
+            l = shift[:, None, None]
+            return l * l * structure.M + l * D + Kc
+        Z = _solve(pencil, lam, rhs)
+    Z = Z / np.linalg.norm(Z, axis=0)
+    P = np.array([_dense(Ai @ Z) for Ai in A])
+    return _rayleigh(P, Z, speed, lam), Z
+
+
+def branches(structures, speeds, n_modes, rtol=RTOL) -> Branches:
+    """Lowest n_modes forward and n_modes backward branches at `speeds` (rad/s, ordered).
+
+    structures: one Structure (speed-free matrices) or one per speed.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    structures = list(structures)
+    if not all(is_symmetric(s) for s in (structures[0], structures[-1])):
+        raise ReductionFailed("the matrices are not symmetric (complex-symmetric QEP needed)")
+    W = reduction_basis(structures[0], n_modes)
+    if len(structures) > 1:  # speed-dependent matrices: the modes at the top speed join
+        W = _orthonormal(reduction_basis(structures[-1], n_modes), keep=W)
+    checks = sorted({0, len(speeds) // 2, len(speeds) - 1})
+    for rounds in range(MAX_ROUNDS + 1):
+        reduced = _Reduced(W, structures)
+        lams, Ys, whirls = _continue(reduced, speeds, n_modes)
+        worst, new = 0.0, []
+        for s in checks:
+            structure = structures[s if len(structures) > 1 else 0]
+            corrected, Z = full_rqi_step(structure, speeds[s], lams[s], W @ Ys[s])
+            error = np.abs(corrected - lams[s]) / np.abs(corrected)
+            worst = max(worst, float(np.max(error)))
+            bad = error > rtol
+            if np.any(bad):
+                new += [Z[:, bad].real, Z[:, bad].imag]
+        if not new:
+            vectors = np.matmul(W, Ys)
+            return Branches(speeds=speeds, eigenvalues=lams,
+                            vectors=vectors / np.linalg.norm(vectors, axis=1, keepdims=True),
+                            whirl=whirls, basis_size=W.shape[1], error_estimate=worst,
+                            rounds=rounds)
+        grown = _orthonormal(np.hstack(new), keep=W)
+        if grown.shape[1] == W.shape[1]:
+            break
+        W = grown
+    raise ReductionFailed(f"reduced basis of {W.shape[1]} vectors not verified (relative "
+                          f"error estimate {worst:.1e} > {rtol:.0e})")

@@ -1,0 +1,127 @@
+"""The reduced-basis Campbell path (rotor_opt.reduced) against a dense complex eigen solve of the
+full model at every speed: frequencies, decay rates and critical speeds, for dry rotors, a
+thermally coupled rotor (speed-dependent matrices) and a rotor large enough for the sparse
+path; the error estimate, the basis enrichment and the fallbacks."""
+import copy
+import pathlib
+import sys
+import tomllib
+
+import numpy as np
+import pytest
+
+import rotor_opt as ro
+from rotor_opt import reduced
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+campbell_module = sys.modules["rotor_opt.campbell"]
+
+
+def model_of(name, elements=None):
+    with open(ROOT / "problems" / f"{name}.toml", "rb") as stream:
+        data = tomllib.load(stream)
+    if elements is not None:
+        data = copy.deepcopy(data)
+        data["shaft"][0]["elements"] = elements
+    return ro.build_model(ro.problem_from_dict(data, source=name))
+
+
+def compare(model, speeds, n_modes, critical=True):
+    fast = ro.campbell(model, speeds, n_modes, critical=critical, method="reduced")
+    dense = ro.campbell(model, speeds, n_modes, critical=critical, method="dense")
+    assert fast.method == "reduced" and dense.method == "dense"
+    assert fast.whirl == dense.whirl
+    # Eigenvalue error relative to |lambda| (the decay rate is a small part of lambda).
+    lam_fast = fast.decay_rates + 1j * fast.frequencies
+    lam_dense = dense.decay_rates + 1j * dense.frequencies
+    error = np.max(np.abs(lam_fast - lam_dense) / np.abs(lam_dense))
+    return fast, dense, error
+
+
+@pytest.mark.parametrize("name, top_rpm, n_modes", [
+    ("disc_rotor", 30000, 6), ("friswell_5_9_1", 30000, 6), ("friswell_5_9_9", 10000, 3)])
+def test_reduced_equals_dense_on_dry_rotors(name, top_rpm, n_modes):
+    model = model_of(name)
+    speeds = ro.rad_s(np.linspace(0, top_rpm, 50))
+    fast, dense, error = compare(model, speeds, n_modes)
+    # The verified tolerance is 1e-8 (reduced.RTOL); the dense solve itself carries ~1e-11.
+    assert error < 1e-8
+    assert fast.error_estimate < reduced.RTOL
+    assert len(fast.critical_speeds) == len(dense.critical_speeds) > 0
+    for a, b in zip(fast.critical_speeds, dense.critical_speeds):
+        assert (a.branch, a.whirl) == (b.branch, b.whirl)
+        assert a.speed_rad_s == pytest.approx(b.speed_rad_s, rel=1e-9)
+
+
+def test_reduced_equals_dense_with_speed_dependent_matrices():
+    """Thermal coupling: M, C, K, Cr change with the gap temperature at every speed; the
+    matrices of all speeds come from one mapped CasADi call."""
+    model = model_of("motor_rotor")
+    assert model.coupling == "thermal"
+    speeds = ro.rad_s(np.linspace(0, 300000, 25))
+    fast, dense, error = compare(model, speeds, 3)
+    assert error < 1e-8
+    assert [round(c.speed_rad_s, 3) for c in fast.critical_speeds] == \
+        [round(c.speed_rad_s, 3) for c in dense.critical_speeds]
+
+
+def test_sparse_path_on_a_large_model():
+    model = model_of("disc_rotor", elements=100)
+    assert model.n_dof > campbell_module.SPARSE_DOFS
+    structures = campbell_module.structures_over(model, [0.0])
+    assert hasattr(structures[0].K, "tocsc")  # never densified
+    speeds = ro.rad_s(np.linspace(0, 30000, 8))
+    _, _, error = compare(model, speeds, 4, critical=False)
+    assert error < 1e-8
+
+
+def test_error_estimate_is_honest_and_enrichment_reaches_a_tighter_tolerance():
+    model = model_of("disc_rotor")
+    speeds = ro.rad_s(np.linspace(0, 30000, 50))
+    structures = campbell_module.structures_over(model, speeds)
+    dense = ro.campbell(model, speeds, 6, critical=False, method="dense")
+    lam_dense = dense.decay_rates + 1j * dense.frequencies
+    loose = reduced.branches(structures, speeds, 6, rtol=1e-6)
+    tight = reduced.branches(structures, speeds, 6, rtol=1e-11)
+    def error(found):  # Campbell results hold |Im lambda|
+        lam = found.eigenvalues.real + 1j * np.abs(found.eigenvalues.imag)
+        return np.max(np.abs(lam - lam_dense) / np.abs(lam_dense))
+
+    loose_error, tight_error = error(loose), error(tight)
+    # The first basis misses by ~7e-9; the estimate (one full-model RQI step at 3 speeds) sees
+    # it within a factor 3, and the enriched basis is better by more than 100x.
+    assert loose.rounds == 0 and tight.rounds >= 1
+    assert tight.basis_size > loose.basis_size
+    assert loose.error_estimate / 3 < loose_error < 3 * loose.error_estimate
+    assert tight_error < loose_error / 100
+
+
+def test_unsymmetric_matrices_are_refused_and_auto_falls_back(monkeypatch):
+    model = model_of("friswell_5_9_1")
+    (structure,) = campbell_module.structures_over(model, [0.0])
+    C = structure.C.copy()
+    C[0, 1] += 1.0
+    skewed = reduced.Structure(structure.M, C, structure.G, structure.K, structure.Cr)
+    with pytest.raises(reduced.ReductionFailed, match="not symmetric"):
+        reduced.branches([skewed], np.linspace(0, 100, 5), 2)
+
+    def failing(*args, **kwargs):
+        raise reduced.ReductionFailed("forced")
+
+    monkeypatch.setattr(campbell_module, "branches", failing)
+    speeds = ro.rad_s(np.linspace(0, 20000, 5))
+    assert ro.campbell(model, speeds, 2).method == "dense"
+    with pytest.raises(reduced.ReductionFailed, match="forced"):
+        ro.campbell(model, speeds, 2, method="reduced")
+
+
+def test_a_branch_jump_is_detected():
+    rng = np.random.default_rng(0)
+    Y = rng.standard_normal((10, 4)) + 1j * rng.standard_normal((10, 4))
+    Y /= np.linalg.norm(Y, axis=0)
+    lam = np.array([-1 + 100j, -1 + 200j, -1 - 90j, -1 - 180j])
+    whirls = ("forward", "forward", "backward", "backward")
+    assert reduced._continuous(lam, Y, Y, whirls)
+    assert not reduced._continuous(lam, Y[:, [1, 0, 2, 3]], Y, whirls)  # vectors swapped
+    assert not reduced._continuous(lam[[0, 0, 2, 3]], Y, Y, whirls)  # two on one eigenvalue
+    assert not reduced._continuous(lam.conj(), Y, Y, whirls)  # whirl flipped
