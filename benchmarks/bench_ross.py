@@ -8,7 +8,10 @@ damping) and problems/friswell_5_9_1.toml (Friswell et al. 2010, Example 5.9.1, 
 ROSS gets the same elements, materials, discs (`DiskElement.from_geometry`) and bearings.
 
 Measured: the bending frequencies agree to better than 1e-6 % on both rotors (the same
-Timoshenko element, shear coefficient and disc inertia in effect). Modelling differences:
+Timoshenko element, shear coefficient and disc inertia in effect), at one speed and over the
+Campbell diagram. rotor_opt's Campbell diagram takes the reduced path (rotor_opt.reduced);
+the dense path (a full eigen solve per speed) is timed once for reference. Modelling
+differences:
 * ROSS has 6 DOF per node (also axial and torsional); those modes have no counterpart here and
   are listed as unmatched;
 Frequencies compared: the damped natural frequencies |Im lambda| at the problem's speed, each
@@ -94,13 +97,25 @@ def compare(path, rs, repeat=3):
     top = speed if speed > 0 else ro.rad_s(30000)
     speeds = np.linspace(0, max(top, problem.analysis.speeds[1] if problem.analysis.speeds
                                 else top), CAMPBELL_SPEEDS)
+    diagram = ro.campbell(model, speeds, n_modes=CAMPBELL_MODES)
     t_ours = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES), repeat)
     t_ours_nocrit = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES,
                                               critical=False), repeat)
+    t_dense = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES, critical=False,
+                                        method="dense"), 1)
     t_ross = _best(lambda: rotor.run_campbell(speeds, frequencies=2 * CAMPBELL_MODES),
                    max(1, repeat - 1))
+    # Campbell frequencies side by side: every rotor_opt branch value against the nearest of
+    # ROSS's at the same speed (ROSS asked for 4 more, for its axial / torsional modes).
+    ross_wd = np.asarray(rotor.run_campbell(speeds, frequencies=2 * CAMPBELL_MODES + 4).wd,
+                         dtype=float)
+    campbell_diff = max(
+        float(np.nanmin(np.abs(ross_wd[s] - f)) / f)
+        for s in range(len(speeds)) for f in diagram.frequencies[s] if np.isfinite(f))
     return dict(name=problem.name, speed=speed, rows=rows, unmatched=unmatched,
-                n_dof=model.n_dof, t_ours=t_ours, t_ours_nocrit=t_ours_nocrit, t_ross=t_ross)
+                n_dof=model.n_dof, t_ours=t_ours, t_ours_nocrit=t_ours_nocrit, t_ross=t_ross,
+                t_dense=t_dense, method=diagram.method, estimate=diagram.error_estimate,
+                campbell_diff=campbell_diff)
 
 
 def main(argv=None):
@@ -122,10 +137,14 @@ def main(argv=None):
         if r["unmatched"]:
             print("  ROSS modes without a counterpart (axial/torsional DOFs), rad/s: "
                   + ", ".join(f"{f:.1f}" for f in r["unmatched"]))
-        print(f"  Campbell: rotor_opt {r['t_ours']:.3f} s with critical speeds, "
-              f"{r['t_ours_nocrit']:.3f} s without; ROSS {r['t_ross']:.3f} s; "
-              f"ratio ROSS / rotor_opt {r['t_ross'] / r['t_ours']:.1f} x "
-              f"({r['t_ross'] / r['t_ours_nocrit']:.1f} x without critical speeds)")
+        print(f"  Campbell ({CAMPBELL_SPEEDS} speeds, {r['method']} path, error estimate "
+              f"{r['estimate']:.1e}): largest difference to ROSS's frequencies at the same "
+              f"speeds {100 * r['campbell_diff']:.1e} %")
+        print(f"  time: rotor_opt {r['t_ours']:.4f} s with critical speeds, "
+              f"{r['t_ours_nocrit']:.4f} s without (dense path {r['t_dense']:.3f} s); "
+              f"ROSS {r['t_ross']:.4f} s")
+        print(f"  ratio ROSS / rotor_opt: {r['t_ross'] / r['t_ours']:.1f} x "
+              f"({r['t_ross'] / r['t_ours_nocrit']:.1f} x without critical speeds; target 30 x)")
     return 0
 
 

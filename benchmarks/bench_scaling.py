@@ -10,7 +10,11 @@ stay on nodes for every N here). Per N, the best of a few runs at 10 000 rpm of
 * sparse: the lowest 12 eigenvalues (and vectors) by ARPACK shift-invert,
           scipy.sparse.linalg.eigs(A, 12, B, sigma=0) on the sparse pencil
           A = [[0, I], [-(K - i w Cr), -(C - i w G)]], B = [[I, 0], [0, M]];
-          the matrices are taken from the same model (dense -> CSC), their conversion included.
+          the matrices are taken from the same model (dense -> CSC), their conversion included;
+* campbell: a 50-speed Campbell diagram (0-30 000 rpm, 6 branches per whirl, no critical
+          speeds) by the reduced path (rotor_opt.reduced; sparse matrices above
+          rotor_opt.campbell.SPARSE_DOFS), divided by 50; and its largest relative difference to
+          dense solves at three of its speeds.
 """
 from __future__ import annotations
 
@@ -28,6 +32,7 @@ from rotor_opt.modal import eigen_solve
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SPARSE_MODES = 12
+CAMPBELL_SPEEDS = 50
 
 
 def model_with(elements):
@@ -73,7 +78,8 @@ def main(argv=None):
     speed = ro.rad_s(10000)
     rows = []
     print(f"{'elements':>8} {'DOFs':>6} {'dense s':>10} {'eig s':>10} {'sparse s':>10} "
-          f"{'max rel diff lowest':>20}")
+          f"{'campbell s':>11} {'max rel diff lowest':>20} {'campbell diff':>14}")
+    campbell_speeds = np.linspace(0.0, ro.rad_s(30000), CAMPBELL_SPEEDS)
     for n in counts:
         model = model_with(n)
         repeat = 5 if n <= 80 else 2
@@ -81,21 +87,38 @@ def main(argv=None):
         matrices = model.matrices(speed)
         t_eig = best(lambda: eigen_solve(matrices), repeat)
         t_sparse = best(lambda: sparse_lowest(model.matrices(speed)), repeat)
+        t_campbell = best(lambda: ro.campbell(model, campbell_speeds, 6, critical=False),
+                          repeat) / CAMPBELL_SPEEDS
         dense_values = np.sort_complex(eigen_solve(matrices)[0])
         lowest = sorted(dense_values, key=abs)[:SPARSE_MODES]
         sparse_values = sparse_lowest(matrices)[0]
         diff = max(min(abs(s - d) for s in sparse_values) / abs(d) for d in lowest)
-        rows.append((n, model.n_dof, t_dense, t_eig, t_sparse))
+        campbell_diff = _campbell_difference(model, campbell_speeds)
+        rows.append((n, model.n_dof, t_dense, t_eig, t_sparse, t_campbell))
         print(f"{n:>8} {model.n_dof:>6} {t_dense:10.4f} {t_eig:10.4f} {t_sparse:10.4f} "
-              f"{diff:20.2e}", flush=True)
+              f"{t_campbell:11.5f} {diff:20.2e} {campbell_diff:14.2e}", flush=True)
     n = np.array([r[0] for r in rows], dtype=float)
     for label, column in (("dense modal_analysis", 2), ("dense eig alone", 3),
-                          (f"sparse shift-invert ({SPARSE_MODES} modes)", 4)):
+                          (f"sparse shift-invert ({SPARSE_MODES} modes)", 4),
+                          ("reduced Campbell diagram, per speed", 5)):
         t = np.array([r[column] for r in rows])
         print(f"growth exponent, {label}: {fit_exponent(n, t):.2f} "
               f"(over {int(n[0])}-{int(n[-1])} elements; "
               f"{fit_exponent(n[-3:], t[-3:]):.2f} over the last three)")
     return 0
+
+
+def _campbell_difference(model, speeds):
+    """Largest relative difference of the reduced Campbell eigenvalues to dense solves at the
+    first, middle and last speed (lowest 6 per whirl, matched by nearest value)."""
+    diagram = ro.campbell(model, speeds, 6, critical=False)
+    worst = 0.0
+    for s in (0, len(speeds) // 2, len(speeds) - 1):
+        values = eigen_solve(model.matrices(speeds[s]))[0]
+        for f, d, whirl in zip(diagram.frequencies[s], diagram.decay_rates[s], diagram.whirl):
+            lam = d + 1j * (f if whirl == "forward" else -f)
+            worst = max(worst, float(np.min(np.abs(values - lam)) / abs(lam)))
+    return worst
 
 
 if __name__ == "__main__":
