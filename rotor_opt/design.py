@@ -4,9 +4,11 @@ Full-space formulation: the design variables AND the eigenpairs that define the 
 the operating-speed damping and the critical speeds are NLP variables; their eigen equations
 (real split of (lambda^2 M + lambda (C - i w G) + K - i w Cr) v = 0, c^H v = 1, scaled rows)
 are equality constraints. The matrices (with the thermal rootfinder inside) come from
-`model.function`, so IPOPT gets exact first derivatives from CasADi; the Hessian is IPOPT's
-limited-memory approximation (second derivatives through two nested rootfinders are costly
-and not needed for these small NLPs).
+`model.function`, so IPOPT gets exact first and second derivatives from CasADi (through the
+thermal rootfinder). The exact Hessian replaced IPOPT's limited-memory approximation: with it
+the dual infeasibility of the separation-margin NLP stalled at ~1e-5 and IPOPT stopped with
+Error_In_Step_Computation after starts that differed by 1e-12; exact: 5-11 iterations, same
+optima (docs/design.md).
 
 * onset speed (rotor_opt.stability): unknowns (Im lambda, v, speed), Re lambda = 0;
 * least-stable mode at the operating speed: unknowns (lambda, v); log dec = -2 pi Re / |Im|;
@@ -30,7 +32,7 @@ from .errors import ConvergenceError, RotorOptError
 from .model import build_model
 
 IPOPT_OPTIONS = {"ipopt.tol": 1e-8, "ipopt.max_iter": 200, "ipopt.print_level": 0,
-                 "ipopt.hessian_approximation": "limited-memory", "print_time": False,
+                 "ipopt.hessian_approximation": "exact", "print_time": False,
                  "ipopt.sb": "yes"}
 ACTIVE_TOLERANCE = 1e-5  # scaled constraint distance under which a limit counts as active
 

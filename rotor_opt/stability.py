@@ -33,11 +33,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .campbell import mac
+from .campbell import SPARSE_DOFS, mac, structures_over
 from .eigenpair import pencil_residual
 from .numerics import nan_aware_norm
 from .errors import ConvergenceError, ProblemError
 from .modal import classify_whirl, eigen_solve
+from .model import SystemMatrices
 
 SUPPORT_DAMPING = "support_damping"
 # Newton on the onset unknowns stops when the largest residual row, divided by the force level
@@ -194,9 +195,14 @@ def _parameter_vector(model, parameters):
     return model.parameter_vector(parameters)
 
 
-def _eigen(model, speed, p):
-    """Eigenvalues and unit eigenvectors (columns) at one speed, from the full solve."""
-    values, vectors = eigen_solve(model.matrices(speed, p))
+def _eigen(model, speed, p, structure=None):
+    """Eigenvalues and unit eigenvectors (columns) at one speed, from the full solve; the
+    matrices from `structure` (rotor_opt.reduced.Structure, dense) when given."""
+    if structure is None:
+        matrices = model.matrices(speed, p)
+    else:
+        matrices = SystemMatrices(*structure.stack(), speed=float(speed))
+    values, vectors = eigen_solve(matrices)
     vectors = vectors / np.linalg.norm(vectors, axis=0)
     return values, vectors
 
@@ -220,8 +226,11 @@ def _sweep(model, speeds, p, n_modes):
     least, least_freq, least_whirl, least_modes = np.empty(S), np.empty(S), [], []
     roundoff = np.empty(S)
     previous = {}
+    # The matrices of all speeds from one (mapped) call of the model's CasADi function.
+    structures = structures_over(model, speeds, p) if model.n_dof <= SPARSE_DOFS else None
     for s, speed in enumerate(speeds):
-        values, vectors = _eigen(model, speed, p)
+        structure = None if structures is None else structures[s if len(structures) > 1 else 0]
+        values, vectors = _eigen(model, speed, p, structure)
         scale = _scale_of(values)
         roundoff[s] = MARGINAL_DECAY * scale
         whirls = [classify_whirl(v, scale) for v in values]
