@@ -38,7 +38,12 @@ def registry():
     """The shared pint registry, created on first use (pint import costs ~0.2 s)."""
     import pint
 
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    try:
+        # Parsed definitions cached in the user's cache folder: 0.02 s instead of 0.33 s from
+        # the second run on (pint's own cache, keyed by the definition files' content).
+        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except OSError:  # no writable cache folder
+        ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     # pint's rpm is revolutions per minute as a frequency; radians are dimensionless in pint,
     # so '1 rpm' -> rad/s needs the 2 pi of a revolution, which pint's 'revolution' carries.
     return ureg
