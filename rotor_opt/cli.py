@@ -116,7 +116,7 @@ def run_campbell(args):
 
     problem, model = _load(args)
     speeds = speeds_or_default(args, problem)
-    result = campbell(model, speeds, n_modes=args.modes)
+    result = campbell(model, speeds, n_modes=args.modes, method=args.method)
     if args.plot:
         save(plot_campbell(result, title=f"Campbell diagram: {problem.name}"), args.plot)
     if args.json:
@@ -133,6 +133,9 @@ def run_campbell(args):
     for s, w in enumerate(result.speeds):
         row = " ".join(f"{f:9.1f}" for f in result.frequencies[s])
         print(f"{rpm(w):10.0f} {row}")
+    estimate = f", relative error estimate {result.error_estimate:.1e}" \
+        if result.method == "reduced" else ""
+    print(f"method: {result.method}{estimate}")
     print("critical speeds (1X crossings):")
     for c in result.critical_speeds:
         print(f"  {rpm(c.speed_rad_s):10.1f} rpm  {c.speed_rad_s:10.2f} rad/s  {c.whirl}")
@@ -238,6 +241,9 @@ def build_parser():
     camp.add_argument("problem")
     camp.add_argument("--speeds", help="START:STOP:COUNT in rpm")
     camp.add_argument("--modes", type=int, default=4, help="branches per whirl direction")
+    camp.add_argument("--method", choices=("auto", "reduced", "dense"), default="auto",
+                      help="reduced basis with continuation (verified; auto falls back to "
+                           "dense) or a full eigen solve per speed")
     camp.add_argument("--plot", help="write the Campbell diagram (PNG)")
     camp.add_argument("--json", action="store_true")
     camp.set_defaults(run=run_campbell)

@@ -32,6 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from .errors import ConvergenceError
+
 RTOL = 1e-8  # accepted relative eigenvalue error estimate at the check speeds
 MAX_ROUNDS = 4
 MIN_MAC = 0.5  # between the vectors of one branch at neighbouring speeds
@@ -42,7 +44,7 @@ SVD_DROP = 1e-10  # basis directions below this fraction of the largest singular
 NON_OSCILLATING = 1e-9  # |Im lambda| / max |lambda| below which a mode has no whirl (modal.py)
 
 
-class ReductionFailed(RuntimeError):
+class ReductionFailed(ConvergenceError):
     """The reduced basis did not verify; the caller falls back to dense eigen solves."""
 
 
