@@ -61,10 +61,14 @@ def eigenpair_solver(model, eigenvalue, vector, options=None) -> EigenpairSolver
     a, b, x, y = unknowns[0], unknowns[1], unknowns[2:n + 2], unknowns[n + 2:]
     matrices = dict(zip(("M", "C", "G", "K", "Cr"), model.function(speed, p)[:5]))
     residual = pencil_residual(matrices, speed, a, b, x, y, c_re, c_im)
-    # Scale the force rows to order one so that the absolute tolerance means a relative one.
+    # Scale the force rows to this mode's force level, |K v| + |lambda|^2 |M v|, so that the
+    # absolute tolerance means a relative one for low modes too; but not below 1e-3 of the
+    # largest stiffness force, max|K| |v|, whose round-off (eps max|K| |v|) Newton cannot beat.
     nominal = model.matrices(0.0) if model.coupling == "dry" else \
         _structure_matrices(model)
-    scale = float(np.abs(nominal.K).max() + abs(eigenvalue) ** 2 * np.abs(nominal.M).max())
+    v = np.asarray(vector, dtype=complex)
+    level = np.linalg.norm(nominal.K @ v) + abs(eigenvalue) ** 2 * np.linalg.norm(nominal.M @ v)
+    scale = float(max(level, 1e-3 * np.abs(nominal.K).max() * np.linalg.norm(v), 1e-300))
     residual = ca.vertcat(residual[:2 * n] / scale, residual[2 * n:])
     parameters = ca.vertcat(speed, p, c_re, c_im)
     settings = {"linear_solver": "csparse", "abstol": 1e-12, "max_iter": 50,

@@ -64,3 +64,18 @@ def test_eigenvalue_derivative_matches_adjoint_and_central_difference(model, mod
         # natural frequency (Im) and decay rate (Re) separately
         assert abs(gradient[k].imag - richardson.imag) <= 1e-6 * abs(gradient[k].imag)
         assert abs(gradient[k].real - richardson.real) <= 1e-4 * abs(gradient[k]), k
+
+
+@pytest.mark.parametrize("name", ["paper_rotor", "motor_rotor"])
+def test_eigenpair_newton_is_accurate_for_low_modes_of_stiff_rotors(name):
+    """The residual rows are scaled by the mode's own force level: with the largest stiffness
+    instead (as before) a low mode of these short, stiff rotors converged only to 4e-7-2e-6
+    (paper rotor) and 1e-7 (motor rotor) relative after a 1 % speed step."""
+    model = ro.build_model(ro.load_problem(f"problems/{name}.toml"))
+    speed, moved = ro.rad_s(50000), ro.rad_s(50000) * 1.01
+    p = model.parameter_vector()
+    for start, reference in zip(ro.modal_analysis(model, speed).forward()[:3],
+                                ro.modal_analysis(model, moved).forward()[:3]):
+        unknowns = ro.eigenpair_solver(model, start.eigenvalue, start.vector).solve(moved, p)
+        value = unknowns[0] + 1j * unknowns[1]
+        assert abs(value - reference.eigenvalue) < 1e-8 * abs(reference.eigenvalue)
