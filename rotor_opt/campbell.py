@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from .modal import eigen_solve, modes_from_eigen
-from .model import check_gap_residual
+from .model import matrices_over
 from .reduced import MIN_MAC, ReductionFailed, Structure, branches, full_rqi_step
 
 
@@ -94,32 +94,15 @@ SPARSE_DOFS = 160
 
 
 def structures_over(model, speeds, parameters=None):
-    """The model's M, C, G, K, Cr: one Structure for a dry rotor (speed-free matrices), else one
-    per speed from a single mapped call of the model's CasADi function. Dense arrays, or
-    scipy.sparse CSC above SPARSE_DOFS (never densified)."""
+    """The model's M, C, G, K, Cr as rotor_opt.reduced.Structure: one for a dry rotor
+    (speed-free matrices), else one per speed from one mapped call (model.matrices_over).
+    Dense arrays, or scipy.sparse CSC above SPARSE_DOFS (never densified)."""
     p = _parameters(model, parameters)
     sparse = model.n_dof > SPARSE_DOFS
-
-    def convert(A):
-        A = ca.DM(A)
-        return A.sparse() if sparse else np.array(A)
-
     if model.coupling == "dry":
-        return [Structure(*(convert(A) for A in model.function(0.0, p)[:5]))]
-    try:
-        out = model.function.map(len(speeds))(ca.DM(speeds).T,
-                                              ca.repmat(ca.DM(p), 1, len(speeds)))
-    except RuntimeError:  # a failing speed: found and reported by the per-speed call
-        out = None
-    if out is None or len(out) < 6:
-        for w in speeds:
-            model.matrices(w, p)  # raises ConvergenceError at the failing speed
-        raise RuntimeError("mapped evaluation of the model failed")
-    for w, r in zip(speeds, np.array(out[5]).ravel()):
-        check_gap_residual(float(r), w)
-    n = model.n_dof
-    blocks = [convert(out[k]) for k in range(5)]
-    return [Structure(*(A[:, s * n:(s + 1) * n] for A in blocks)) for s in range(len(speeds))]
+        return [Structure(*(ca.DM(A).sparse() if sparse else np.array(ca.DM(A))
+                            for A in model.function(0.0, p)[:5]))]
+    return [Structure(*blocks) for blocks in matrices_over(model, speeds, p, sparse=sparse)]
 
 
 def _campbell_reduced(model, speeds, n_modes, parameters, critical):

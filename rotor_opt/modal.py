@@ -83,20 +83,49 @@ class ModalResult:
         return max(self.modes, key=lambda m: m.decay_rate_1_s)
 
 
-def eigen_solve(matrices):
-    """All eigenpairs of lambda^2 M + lambda (C - i w G) + (K - i w Cr) = 0 (complex)."""
+def state_matrix(matrices):
+    """The 2n x 2n first-order form [[0, I], [-M^-1 (K - i w Cr), -M^-1 (C - i w G)]]."""
     M = matrices.M
-    damping = matrices.complex_damping()
-    stiffness = matrices.complex_stiffness()
     n = M.shape[0]
     # Standard form with M^-1 (M is symmetric positive definite for a meshed rotor).
     factor = scipy.linalg.cho_factor(M)
     state = np.zeros((2 * n, 2 * n), dtype=complex)
     state[:n, n:] = np.eye(n)
-    state[n:, :n] = -scipy.linalg.cho_solve(factor, stiffness)
-    state[n:, n:] = -scipy.linalg.cho_solve(factor, damping)
-    values, vectors = scipy.linalg.eig(state, check_finite=False)
+    state[n:, :n] = -scipy.linalg.cho_solve(factor, matrices.complex_stiffness())
+    state[n:, n:] = -scipy.linalg.cho_solve(factor, matrices.complex_damping())
+    return state
+
+
+def eigen_solve(matrices):
+    """All eigenpairs of lambda^2 M + lambda (C - i w G) + (K - i w Cr) = 0 (complex)."""
+    n = matrices.M.shape[0]
+    values, vectors = scipy.linalg.eig(state_matrix(matrices), check_finite=False)
     return values, vectors[:n, :]
+
+
+def eigenvalues(matrices):
+    """All eigenvalues, no eigenvectors (half the time of eigen_solve; at speed 0 the state
+    matrix is real and a real solve is 2.5 x faster again)."""
+    state = state_matrix(matrices)
+    if not state.imag.any():
+        state = state.real
+    return scipy.linalg.eigvals(state, check_finite=False)
+
+
+def eigenvector(matrices, value):
+    """Unit eigenvector of an (accurate) eigenvalue by one inverse-iteration step,
+    P(value) v = b: its direction is as accurate as the eigenvalue. The shift moves by 1e-12
+    relative where P(value) is exactly singular in floating point."""
+    b = np.random.default_rng(0).standard_normal(len(matrices.M)) + 0j
+    for shift in (value, value * (1 + 1e-12)):
+        pencil = shift ** 2 * matrices.M + shift * matrices.complex_damping() + \
+            matrices.complex_stiffness()
+        try:
+            vector = np.linalg.solve(pencil, b)
+        except np.linalg.LinAlgError:
+            continue
+        return vector / np.linalg.norm(vector)
+    raise np.linalg.LinAlgError("eigenvector: singular pencil")
 
 
 def classify_whirl(eigenvalue, scale):

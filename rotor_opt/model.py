@@ -85,6 +85,73 @@ class RotorModel:
         return state
 
 
+def matrices_over(model, speeds, parameters=None, sparse=False):
+    """(M, C, G, K, Cr) at every speed from ONE call of the model's Function mapped over the
+    speeds (the thermal rootfinder runs per speed inside it), every speed's gap residual
+    checked in speed order. Dense arrays, or scipy.sparse CSC from CasADi's own sparsity.
+
+    All nonzeros leave the mapped call in one column: converting one DM to numpy costs 0.08 ms,
+    five dense 58 x 58 ones 1.2 ms (measured on the paper rotor).
+    """
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    p = model.parameter_vector(parameters) if not isinstance(parameters, np.ndarray) \
+        else parameters
+    function, patterns = _flat_system(model, len(speeds))
+    try:
+        out = function(speeds[None, :], p)
+    except RuntimeError:  # a CasADi error: the per-speed call names the failing speed
+        for speed in speeds:
+            model.matrices(speed, p)
+        raise
+    if len(out) > 1:
+        for speed, residual in zip(speeds, np.array(out[1]).ravel()):
+            check_gap_residual(float(residual), speed)
+    nonzeros = np.array(out[0])  # (all nonzeros, speeds)
+    n = model.n_dof
+    result = []
+    for s in range(len(speeds)):
+        blocks = []
+        for rows, cols, first, last in patterns:
+            values = nonzeros[first:last, s]
+            if sparse:
+                import scipy.sparse
+
+                blocks.append(scipy.sparse.csc_matrix((values, (rows, cols)), shape=(n, n)))
+            else:
+                A = np.zeros((n, n))
+                A[rows, cols] = values
+                blocks.append(A)
+        result.append(tuple(blocks))
+    return result
+
+
+_FLAT_SYSTEMS = {}  # (id(model), speed count) -> (weakref to the model, Function, patterns)
+
+
+def _flat_system(model, count):
+    """model.function mapped over `count` speeds with every matrix nonzero in one output."""
+    import weakref
+
+    key = (id(model), count)
+    entry = _FLAT_SYSTEMS.get(key)
+    if entry is not None and entry[0]() is model:
+        return entry[1], entry[2]
+    speed, p = ca.MX.sym("speed"), ca.MX.sym("p", len(model.parameter_names))
+    out = model.function(speed, p)
+    patterns, start = [], 0
+    for k in range(5):
+        rows, cols = model.function.sparsity_out(k).get_triplet()
+        patterns.append((np.array(rows, dtype=int), np.array(cols, dtype=int), start,
+                         start + len(rows)))
+        start += len(rows)
+    flat = ca.Function("flat_system", [speed, p],
+                       [ca.vertcat(*(o.nz[:] for o in out[:5]))] + list(out[5:6]))
+    function = flat.map(count)
+    _FLAT_SYSTEMS[key] = (weakref.ref(model, lambda _, k=key: _FLAT_SYSTEMS.pop(k, None)),
+                          function, patterns)
+    return function, patterns
+
+
 # Largest node imbalance of the thermal network accepted, relative to max(power, 1 W).
 GAP_RESIDUAL_TOLERANCE = 1e-9
 

@@ -37,7 +37,7 @@ from .campbell import SPARSE_DOFS, mac, structures_over
 from .eigenpair import pencil_residual
 from .numerics import nan_aware_norm
 from .errors import ConvergenceError, ProblemError
-from .modal import classify_whirl, eigen_solve
+from .modal import classify_whirl, eigen_solve, eigenvalues, eigenvector
 from .model import SystemMatrices
 
 SUPPORT_DAMPING = "support_damping"
@@ -572,6 +572,124 @@ def start_from_grid(model, speeds, least, least_modes, s, p, r=None):
         k = int(best[np.argmin(np.abs(values[best] - value))])
         value, vector = complex(values[k]), vectors[:, k]
     return float(guess), value, vector
+
+
+# ---------------------------------------------------------------------------------------------
+# The map's onset alone, fast (Monte Carlo samples and sweeps)
+
+# The polished implicit onset is kept only when a full eigen solve at (1 - ONSET_CHECK) times
+# it is stable (every mode, not only the followed one): with the followed mode's sign change
+# that is a sign change of the largest Re lambda within ONSET_CHECK, as bisection finds.
+ONSET_CHECK = 1e-6
+ONSET_POLISH = 1e-5  # half width (relative) of the bracket polished around the implicit onset
+
+
+def first_onset(model, speeds, parameters=None):
+    """(status, OnsetResult or None) of the onset that `stability_map(model, speeds)` reports,
+    for a fraction of its cost. status: "onset", "unstable_at_start", "marginal" or "stable".
+
+    The map's bracket (`_first_crossing` of the largest Re lambda over all modes), from
+    eigenvalues alone and only up to the first clearly unstable grid speed (the speeds above
+    cannot change the map's result); inside it the implicit onset solve, polished to 1e-10 on
+    the followed branch (`_polished_onset`) and checked; where a check fails, the map's own
+    `onset_speed_bisection`. Measured on the paper rotor's Monte Carlo study: 16 x faster per
+    sample than the map, onset equal to the map's to 3.7e-8 (docs/sweeps.md).
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    if speeds.ndim != 1 or len(speeds) < 2 or np.any(np.diff(speeds) <= 0):
+        raise ValueError("speeds: an increasing sequence of at least two speeds (rad/s)")
+    p = _parameter_vector(model, parameters)
+    structures = structures_over(model, speeds, p)
+    least, roundoff, spectra = [], [], []
+    for s, speed in enumerate(speeds):
+        values = eigenvalues(_dense_system(structures, s, speed))
+        spectra.append(values)
+        least.append(values[_least_stable_index(values)].real)
+        roundoff.append(MARGINAL_DECAY * _scale_of(values))
+        if least[-1] > roundoff[-1]:
+            break
+    least, roundoff = np.array(least), np.array(roundoff)
+    r, s = _first_crossing(least, roundoff)
+    if r is None:
+        if s is not None:
+            return "unstable_at_start", None
+        return ("marginal" if np.any(least >= -roundoff) else "stable"), None
+    onset = _fast_onset(model, p, speeds, structures, spectra[s], least, r, s)
+    if onset is None:
+        onset = onset_speed_bisection(model, speeds[r], speeds[s], p)
+    return "onset", onset
+
+
+def _dense_system(structures, s, speed):
+    structure = structures[s if len(structures) > 1 else 0]
+    return SystemMatrices(*(A.toarray() if hasattr(A, "toarray") else A
+                            for A in structure.stack()), speed=float(speed))
+
+
+def _fast_onset(model, p, speeds, structures, values, least, r, s):
+    """The implicit onset inside the grid bracket [r, s], or None where it cannot stand for
+    the bisection: another mode is unstable at s too (bisection could find that one's
+    crossing), a solve fails or leaves the bracket, the polish finds no sign change, or a full
+    solve just below the result is not stable."""
+    scale = _scale_of(values)
+    if np.sum(values.real > MARGINAL_DECAY * scale) != 1:
+        return None
+    value = values[_least_stable_index(values)]
+    guess = speeds[r] + (speeds[s] - speeds[r]) * (-least[r]) / (least[s] - least[r])
+    try:
+        vector = eigenvector(_dense_system(structures, s, speeds[s]), value)
+        start = onset_speed(model, guess, value, vector, p, gradient=False, check_speeds=())
+        if not speeds[r] <= start.speed_rad_s <= speeds[s]:
+            return None
+        onset = _polished_onset(model, p, start, speeds[r], speeds[s], scale)
+        if onset is None:
+            return None
+        below = onset.speed_rad_s * (1 - ONSET_CHECK)
+        values_below = eigenvalues(_dense_system(structures_over(model, [below], p), 0, below))
+    except (ConvergenceError, np.linalg.LinAlgError):
+        return None
+    return onset if values_below[_least_stable_index(values_below)].real < 0 else None
+
+
+def _polished_onset(model, p, start, lower, upper, scale):
+    """The root of Re lambda on the branch of the implicit solution `start`, by the Illinois
+    iteration of rotor_opt.campbell within ONSET_POLISH of it; None without a sign change.
+
+    The implicit solve stops at a scaled residual that leaves Re lambda at ~4e-6 1/s on the
+    paper rotor (2.6e-7 relative in speed); each polish step follows the branch by Rayleigh
+    quotient iteration on the full model (rotor_opt.reduced.full_rqi_step) to round-off. The
+    function is w Re lambda / |lambda| (rad/s), so that the tolerance 1e-10 w is a damping
+    ratio of 1e-10.
+    """
+    from .campbell import _refine
+    from .reduced import full_rqi_step
+
+    branch = {"value": complex(start.eigenvalue), "vector": np.asarray(start.vector)}
+
+    def g(speed):
+        structure = structures_over(model, [speed], p)[0]
+        value, x = branch["value"], branch["vector"][:, None] / np.linalg.norm(branch["vector"])
+        for _ in range(4):  # cubic convergence: from a 1e-5 speed step, two steps suffice
+            new, x = full_rqi_step(structure, speed, np.array([value]), x)
+            moved, value = abs(new[0] - value), complex(new[0])
+            if moved <= 1e-13 * abs(value):
+                break
+        if abs(np.vdot(branch["vector"], x[:, 0])) < 0.9 * np.linalg.norm(branch["vector"]):
+            raise ConvergenceError(f"onset polish: the branch was lost at {speed:.6g} rad/s")
+        branch.update(value=value, vector=x[:, 0])
+        return speed * value.real / abs(value)
+
+    a = max(lower, start.speed_rad_s * (1 - ONSET_POLISH))
+    b = min(upper, start.speed_rad_s * (1 + ONSET_POLISH))
+    ga, gb = g(a), g(b)
+    if not ga < 0 < gb:
+        return None
+    speed = _refine(g, a, b, ga, gb, 1e-10, 30)  # the branch state is that of this speed
+    value = branch["value"]
+    return OnsetResult(speed_rad_s=speed, frequency_rad_s=abs(value.imag),
+                       whirl=classify_whirl(value, scale), eigenvalue=value,
+                       vector=branch["vector"], method="implicit",
+                       residual_norm=start.residual_norm, parameter_names=model.parameter_names)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -6,7 +6,8 @@ tied group: `support_stiffness`, `support_damping`, `clearance`) and a list of s
 parameter values). Each sample gives, in one row of a CSV table:
 
 * the forward critical speeds (1X crossings of the Campbell diagram over the speed range),
-* the onset speed of instability (`stability_map` with bisection; empty when stable),
+* the onset speed of instability that `stability_map` reports (`stability.first_onset`;
+  empty when stable),
 * the gap temperature and friction power at the operating speed (confined rotors).
 
 The samples run as Dask tasks: on a `LocalCluster` of N worker processes, or unchanged on an
@@ -199,27 +200,30 @@ def _model(study):
 
 
 def evaluate(study, values):
-    """The result columns of one sample (raises on failure; `evaluate_sample` records it)."""
+    """The result columns of one sample (raises on failure; `evaluate_sample` records it).
+
+    Critical speeds from `campbell` (reduced path); the onset of instability that
+    `stability_map` reports, from `stability.first_onset` (eigenvalues up to the map's bracket,
+    the implicit onset solve, bisection where its checks fail; docs/sweeps.md).
+    """
     from .campbell import campbell
-    from .stability import stability_map
+    from .stability import first_onset
     from .units import rpm
 
     _, model = _model(study)
     p = model.parameter_vector(dict(zip(study.names, values)))
     start, stop, count = study.speeds
     speeds = np.linspace(start, stop, count)
+    stability, onset = first_onset(model, speeds, p)
     diagram = campbell(model, speeds, n_modes=study.n_modes, parameters=p)
     critical = sorted(c.speed_rad_s for c in diagram.critical_speeds if c.whirl == "forward")
-    case = stability_map(model, speeds, parameters=p, n_modes=study.n_modes).cases[0]
     row = {"status": "ok", "reason": "",
            "first_critical_speed_rpm": rpm(critical[0]) if critical else None,
            "forward_critical_speeds_rpm": ";".join(repr(float(rpm(c))) for c in critical),
-           "stability": ("onset" if case.onset is not None else "unstable_at_start"
-                         if case.unstable_at_start else "marginal" if case.marginal
-                         else "stable")}
-    if case.onset is not None:
-        row.update(onset_speed_rpm=case.onset.speed_rpm, onset_whirl=case.onset.whirl,
-                   onset_frequency_rad_s=case.onset.frequency_rad_s)
+           "stability": stability}
+    if onset is not None:
+        row.update(onset_speed_rpm=onset.speed_rpm, onset_whirl=onset.whirl,
+                   onset_frequency_rad_s=onset.frequency_rad_s)
     state = model.gap_state(study.operating_speed, p)
     if state is not None:
         row.update(gap_temperature_K=state["gap_temperature"], power_loss_W=state["power_loss"])

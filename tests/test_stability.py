@@ -241,3 +241,51 @@ def test_plot_has_one_curve_per_damping_and_the_zero_line(thermal_model):
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+
+
+@pytest.mark.parametrize("damping", [1.0, 10.0])
+def test_first_onset_equals_the_maps_onset_and_the_closed_form(damping, monkeypatch):
+    """stability.first_onset (eigenvalues up to the bracket, implicit solve, polish) reports
+    the map's onset without bisection; the closed form checks both."""
+    problem = rigid_problem(support_damping=damping)
+    model = st.stability_model(problem, coupling="isothermal")
+    case = st.stability_map(model, SPEEDS, [damping]).cases[0]
+    p = model.parameter_vector({st.SUPPORT_DAMPING: damping})
+
+    def refused(*args, **kwargs):
+        raise AssertionError("first_onset fell back to bisection")
+
+    monkeypatch.setattr(st, "onset_speed_bisection", refused)
+    status, onset = st.first_onset(model, SPEEDS, p)
+    assert status == "onset" and onset.method == "implicit"
+    # The bisection's dense eigenvalues carry round-off of ~3e-8 relative in the onset speed on
+    # this rotor (measured: first_onset - bisection 2.9e-8 at 1 N s/m, 5.7e-9 at 10 N s/m).
+    assert onset.speed_rad_s == pytest.approx(case.onset.speed_rad_s, rel=1e-7)
+    assert onset.whirl == case.onset.whirl
+    assert onset.frequency_rad_s == pytest.approx(case.onset.frequency_rad_s, rel=1e-7)
+    exact = closed_form_onset(problem, 0.5 * onset.speed_rad_s, 1.5 * onset.speed_rad_s)
+    assert onset.speed_rad_s == pytest.approx(exact, rel=1e-6)
+
+
+def test_first_onset_statuses_match_the_map():
+    model = st.stability_model(rigid_problem(support_damping=1.0), coupling="isothermal")
+    onset = st.first_onset(model, SPEEDS)[1].speed_rad_s
+    below = np.linspace(0, 0.9 * onset, 5)
+    above = np.linspace(1.1 * onset, 2 * onset, 5)
+    for speeds, expected in ((below, "stable"), (above, "unstable_at_start")):
+        case = st.stability_map(model, speeds).cases[0]
+        status, result = st.first_onset(model, speeds)
+        assert result is None and status == expected
+        assert case.onset is None and case.unstable_at_start == (expected != "stable")
+    dry = ro.build_model(rigid_problem(support_damping=0.0), coupling="dry")
+    assert st.stability_map(dry, SPEEDS[:4]).cases[0].marginal
+    assert st.first_onset(dry, SPEEDS[:4]) == ("marginal", None)
+
+
+def test_first_onset_falls_back_to_bisection_when_its_check_fails(monkeypatch):
+    model = st.stability_model(rigid_problem(support_damping=1.0), coupling="isothermal")
+    reference = st.stability_map(model, SPEEDS).cases[0].onset
+    monkeypatch.setattr(st, "ONSET_POLISH", 1e-14)  # no sign change within the polish bracket
+    status, onset = st.first_onset(model, SPEEDS)
+    assert status == "onset" and onset.method == "bisection"
+    assert onset.speed_rad_s == reference.speed_rad_s

@@ -140,9 +140,63 @@ def test_grid_sweep_records_failures_and_matches_serial(problem_file, client, tm
     assert row["status"] == "ok"
     assert [float(v) for v in row["forward_critical_speeds_rpm"].split(";")] == \
         [ro.rpm(c) for c in sorted(critical)]
-    assert float(row["onset_speed_rpm"]) == onset.speed_rpm
+    # The sample refines the onset on its own (implicit solve, not bisection): to 1e-6.
+    assert float(row["onset_speed_rpm"]) == pytest.approx(onset.speed_rpm, rel=1e-6)
     assert float(row["gap_temperature_K"]) == state["gap_temperature"]
     assert float(row["power_loss_W"]) == state["power_loss"]
+
+
+# The study of benchmarks/bench_montecarlo.py: the paper rotor with thermal coupling.
+PAPER_MONTECARLO = """
+[montecarlo]
+operating_speed = "100000 rpm"
+speed_range = ["0 rpm", "400000 rpm", 21]
+seed = 1
+[montecarlo.variables.clearance]
+targets = ["gap.clearance"]
+distribution = "normal"
+mean = "0.5 mm"
+std = "0.02 mm"
+lower = "0.4 mm"
+upper = "0.6 mm"
+[montecarlo.variables.support_damping]
+targets = ["bearing_a.damping", "bearing_b.damping"]
+distribution = "uniform"
+lower = "1 N*s/m"
+upper = "10 N*s/m"
+"""
+
+
+def test_sample_equals_campbell_and_stability_map(tmp_path, monkeypatch):
+    """A sample of the benchmark study against campbell and stability_map on the same grid:
+    the onset to 1e-6 from the implicit solve, without bisection."""
+    import pathlib
+
+    import rotor_opt.stability
+
+    path = tmp_path / "paper_mc.toml"
+    root = pathlib.Path(__file__).resolve().parents[1]
+    path.write_text((root / "problems" / "paper_rotor.toml").read_text() + PAPER_MONTECARLO)
+    problem, study = sweep.make_study(path, n_modes=2, montecarlo=True)
+    values = sweep.sample_values(problem.extra["montecarlo"], 1, 0)
+    _, model = sweep._model(study)
+    p = model.parameter_vector(dict(zip(study.names, values)))
+    speeds = np.linspace(*study.speeds)
+    critical = sorted(c.speed_rad_s for c in ro.campbell(model, speeds, 2, p).critical_speeds
+                      if c.whirl == "forward")
+    onset = ro.stability_map(model, speeds, parameters=p, n_modes=2).cases[0].onset
+
+    def refused(*args, **kwargs):
+        raise AssertionError("the sample fell back to bisection")
+
+    monkeypatch.setattr(rotor_opt.stability, "onset_speed_bisection", refused)
+    row = sweep.evaluate(study, values)
+    assert row["stability"] == "onset" and row["onset_whirl"] == onset.whirl
+    assert [float(v) for v in row["forward_critical_speeds_rpm"].split(";")] == \
+        [ro.rpm(c) for c in critical]
+    assert row["first_critical_speed_rpm"] == ro.rpm(critical[0])
+    assert row["onset_speed_rpm"] == pytest.approx(onset.speed_rpm, rel=1e-6)
+    assert row["onset_frequency_rad_s"] == pytest.approx(onset.frequency_rad_s, rel=1e-6)
 
 
 def test_monkeypatched_failure_is_recorded(problem_file, client, monkeypatch):
