@@ -591,8 +591,8 @@ def first_onset(model, speeds, parameters=None):
     The map's bracket (`_first_crossing` of the largest Re lambda over all modes), from
     eigenvalues alone and only up to the first clearly unstable grid speed (the speeds above
     cannot change the map's result); inside it the implicit onset solve, polished to 1e-10 on
-    the followed branch (`_polished_onset`) and checked; where a check fails, the map's own
-    `onset_speed_bisection`. Measured on the paper rotor's Monte Carlo study: 16 x faster per
+    the followed branch (`_polished_onset`) and checked. Where a check fails, and for the
+    statuses other than "stable" and "onset", the map itself (`stability_map`, bisection). Measured on the paper rotor's Monte Carlo study: 16 x faster per
     sample than the map, onset equal to the map's to 3.7e-8 (docs/sweeps.md).
     """
     speeds = np.asarray(speeds, dtype=float)
@@ -610,14 +610,19 @@ def first_onset(model, speeds, parameters=None):
             break
     least, roundoff = np.array(least), np.array(roundoff)
     r, s = _first_crossing(least, roundoff)
-    if r is None:
-        if s is not None:
-            return "unstable_at_start", None
-        return ("marginal" if np.any(least >= -roundoff) else "stable"), None
-    onset = _fast_onset(model, p, speeds, structures, spectra[s], least, r, s)
-    if onset is None:
-        onset = onset_speed_bisection(model, speeds[r], speeds[s], p)
-    return "onset", onset
+    if r is None and s is None and not np.any(least >= -roundoff):
+        return "stable", None  # every grid speed clearly stable
+    onset = None if r is None else \
+        _fast_onset(model, p, speeds, structures, spectra[s], least, r, s)
+    if onset is not None:
+        return "onset", onset
+    # Anything else is what the map itself says: the eigenvalues-only solves above can differ
+    # from its solves in the last digits, which decides a speed that is marginal (a decay rate
+    # within round-off of zero) or a bracket end (measured: 1 of 1000 Monte Carlo samples).
+    case = stability_map(model, speeds, parameters=p).cases[0]
+    status = "onset" if case.onset is not None else "unstable_at_start" \
+        if case.unstable_at_start else "marginal" if case.marginal else "stable"
+    return status, case.onset
 
 
 def _dense_system(structures, s, speed):
