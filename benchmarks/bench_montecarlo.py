@@ -54,6 +54,7 @@ def main(argv=None):
         path.write_text((ROOT / "problems" / "paper_rotor.toml").read_text() + TABLE)
         problem, study = sweep.make_study(path, n_modes=2, montecarlo=True)
         samples = sweep.montecarlo_samples(problem.extra["montecarlo"], 1, args.samples)
+        rates = []
         for workers in (int(w) for w in args.workers.split(",")):
             client, cluster = sweep.open_client(workers=workers)
             try:
@@ -65,11 +66,19 @@ def main(argv=None):
             finally:
                 client.close()
                 cluster.close()
-            failed = sum(r["status"] != "ok" for r in result.rows)
-            onset = sum(bool(r["onset_speed_rpm"]) for r in result.rows)
+            failed = [r for r in result.rows if r["status"] != "ok"]
+            statuses = {}
+            for r in result.rows:
+                statuses[r["stability"] or "-"] = statuses.get(r["stability"] or "-", 0) + 1
+            rates.append(args.samples / elapsed)
             print(f"{workers} worker(s): {args.samples} samples in {elapsed:.1f} s = "
-                  f"{args.samples / elapsed:.3f} samples/s ({failed} failed, {onset} with an "
-                  f"onset below 400 000 rpm)", flush=True)
+                  f"{rates[-1]:.3f} samples/s; {len(failed)} failed; stability: "
+                  + ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())), flush=True)
+            for r in failed[:5]:
+                print(f"  failed sample {r['index']}: {r['reason']}")
+        if len(rates) > 1:
+            print(f"speed-up from {args.workers.split(',')[0]} to {args.workers.split(',')[-1]} "
+                  f"workers: {rates[-1] / rates[0]:.2f} x")
     return 0
 
 
