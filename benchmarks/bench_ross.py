@@ -118,9 +118,30 @@ def compare(path, rs, repeat=3):
                 campbell_diff=campbell_diff)
 
 
+def _import_ross():
+    """ROSS, imported with file descriptors 1 and 2 silenced: CoolProp (through ROSS's ccp)
+    prints a REFPROP banner from C at import."""
+    import os
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = os.dup(1), os.dup(2)
+    with open(os.devnull, "w") as null:
+        os.dup2(null.fileno(), 1)
+        os.dup2(null.fileno(), 2)
+        try:
+            import ross
+        finally:
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            os.close(saved[0])
+            os.close(saved[1])
+    return ross
+
+
 def main(argv=None):
     try:
-        import ross as rs
+        rs = _import_ross()
     except ImportError:
         print("bench_ross: ROSS is not installed (pip install -e '.[bench]'): skipped")
         return 0
