@@ -146,25 +146,16 @@ def test_grid_sweep_records_failures_and_matches_serial(problem_file, client, tm
     assert float(row["power_loss_W"]) == state["power_loss"]
 
 
-# The study of benchmarks/bench_montecarlo.py: the paper rotor with thermal coupling.
-PAPER_MONTECARLO = """
-[montecarlo]
-operating_speed = "100000 rpm"
-speed_range = ["0 rpm", "400000 rpm", 21]
-seed = 1
-[montecarlo.variables.clearance]
-targets = ["gap.clearance"]
-distribution = "normal"
-mean = "0.5 mm"
-std = "0.02 mm"
-lower = "0.4 mm"
-upper = "0.6 mm"
-[montecarlo.variables.support_damping]
-targets = ["bearing_a.damping", "bearing_b.damping"]
-distribution = "uniform"
-lower = "1 N*s/m"
-upper = "10 N*s/m"
-"""
+def benchmark_table():
+    """The [montecarlo] table of benchmarks/bench_montecarlo.py (the paper rotor's study)."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / "bench_montecarlo.py"
+    spec = importlib.util.spec_from_file_location("bench_montecarlo", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.TABLE
 
 
 def test_sample_equals_campbell_and_stability_map(tmp_path, monkeypatch):
@@ -176,7 +167,7 @@ def test_sample_equals_campbell_and_stability_map(tmp_path, monkeypatch):
 
     path = tmp_path / "paper_mc.toml"
     root = pathlib.Path(__file__).resolve().parents[1]
-    path.write_text((root / "problems" / "paper_rotor.toml").read_text() + PAPER_MONTECARLO)
+    path.write_text((root / "problems" / "paper_rotor.toml").read_text() + benchmark_table())
     problem, study = sweep.make_study(path, n_modes=2, montecarlo=True)
     values = sweep.sample_values(problem.extra["montecarlo"], 1, 0)
     _, model = sweep._model(study)
