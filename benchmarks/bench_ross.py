@@ -72,7 +72,7 @@ def _best(function, repeat):
     return best
 
 
-def compare(path, rs, repeat=3):
+def compare(path, rs, repeat=5):
     problem = ro.load_problem(path)
     model = ro.build_model(problem)
     speed = problem.analysis.speed
@@ -98,13 +98,18 @@ def compare(path, rs, repeat=3):
     speeds = np.linspace(0, max(top, problem.analysis.speeds[1] if problem.analysis.speeds
                                 else top), CAMPBELL_SPEEDS)
     diagram = ro.campbell(model, speeds, n_modes=CAMPBELL_MODES)
-    t_ours = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES), repeat)
-    t_ours_nocrit = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES,
-                                              critical=False), repeat)
+    # Interleaved repetitions, best of each: a burst of load on the shared machine then hits
+    # one repetition of every contender, not all repetitions of one.
+    t_ours = t_ours_nocrit = t_ross = math.inf
+    for _ in range(repeat):
+        t_ours = min(t_ours, _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES),
+                                   1))
+        t_ours_nocrit = min(t_ours_nocrit, _best(lambda: ro.campbell(
+            model, speeds, n_modes=CAMPBELL_MODES, critical=False), 1))
+        t_ross = min(t_ross, _best(lambda: rotor.run_campbell(
+            speeds, frequencies=2 * CAMPBELL_MODES), 1))
     t_dense = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES, critical=False,
                                         method="dense"), 1)
-    t_ross = _best(lambda: rotor.run_campbell(speeds, frequencies=2 * CAMPBELL_MODES),
-                   max(1, repeat - 1))
     # Campbell frequencies side by side: every rotor_opt branch value against the nearest of
     # ROSS's at the same speed (ROSS asked for 4 more, for its axial / torsional modes).
     ross_wd = np.asarray(rotor.run_campbell(speeds, frequencies=2 * CAMPBELL_MODES + 4).wd,
@@ -145,7 +150,7 @@ def main(argv=None):
     except ImportError:
         print("bench_ross: ROSS is not installed (pip install -e '.[bench]'): skipped")
         return 0
-    print(f"rotor_opt {ro.__version__} vs ROSS {rs.__version__}; best of 3 (ROSS: 2) runs, "
+    print(f"rotor_opt {ro.__version__} vs ROSS {rs.__version__}; best of 5 interleaved runs, "
           f"{CAMPBELL_SPEEDS}-speed Campbell diagram, {CAMPBELL_MODES} modes per whirl")
     for name in ("disc_rotor", "friswell_5_9_1"):
         r = compare(ROOT / "problems" / f"{name}.toml", rs)
