@@ -74,8 +74,14 @@ def campbell(model, speeds, n_modes=6, parameters=None, critical=True,
     """
     if method not in ("auto", "reduced", "dense"):
         raise ValueError(f"method must be 'auto', 'reduced' or 'dense', got {method!r}")
+    if int(n_modes) != n_modes or n_modes < 1:
+        raise ValueError(f"n_modes: branches per whirl direction, at least 1, got {n_modes!r}")
     speeds = np.asarray(speeds, dtype=float)
-    if method != "dense" and len(speeds) >= 2 and np.all(np.diff(speeds) > 0):
+    increasing = speeds.ndim == 1 and len(speeds) >= 2 and bool(np.all(np.diff(speeds) > 0))
+    if method == "reduced" and not increasing:
+        raise ReductionFailed("the reduced path follows branches along increasing speeds "
+                              "(at least two)")
+    if method != "dense" and increasing:
         try:
             return _campbell_reduced(model, speeds, n_modes, parameters, critical)
         except ReductionFailed:

@@ -40,6 +40,9 @@ MIN_MAC = 0.5  # between the vectors of one branch at neighbouring speeds
 STEP_TOL = 1e-5  # an RQI step that moved lambda by more than this (relative) is repeated
 MAX_STEPS = 4
 STRIDE = 6  # speeds continued in sequence; those between are solved in one batch
+MARGIN = 1  # branches followed per whirl beyond those asked for (jump detection)
+MAX_MOVE = 0.3  # largest corrector move, as a fraction of the distance to the next prediction
+MAX_SUBSTEPS = 64  # finest subdivision of a grid step that failed the checks
 SVD_DROP = 1e-10  # basis directions below this fraction of the largest singular value
 NON_OSCILLATING = 1e-9  # |Im lambda| / max |lambda| below which a mode has no whirl (modal.py)
 
@@ -92,7 +95,8 @@ def reduction_basis(structure, n_modes, extra=2):
         from scipy.sparse.linalg import eigsh, splu
 
         # Around a negative shift K + M is positive definite even for a free rotor.
-        w2, phi = eigsh(K.tocsc(), k=p, M=M.tocsc(), sigma=-1.0, which="LM")
+        w2, phi = eigsh(K.tocsc(), k=p, M=M.tocsc(), sigma=-1.0, which="LM",
+                        v0=np.ones(n))  # fixed start: the same basis on every run
         order = np.argsort(w2)
         w2, phi = w2[order], phi[:, order]
         shift = max(abs(w2[0]), 1e-4 * abs(w2[-1]), 1e-12)
@@ -175,9 +179,17 @@ def _solve(pencil, lam, rhs):
 
 def _rqi(Q, speed, lam, Y, previous=None):
     """RQI steps (module docstring, step 3) for the columns of Y; Q (5, m, m) or one per column
-    (N, 5, m, m), speed a scalar or one per column. Returns (lambda, Y, converged)."""
+    (N, 5, m, m), speed a scalar or one per column. Returns (lambda, Y, converged per column:
+    the last step moved lambda by at most STEP_TOL, relative)."""
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        # A step far from any eigenpair can produce inf / nan: reported as not converged.
+        return _rqi_steps(Q, speed, lam, Y, previous)
+
+
+def _rqi_steps(Q, speed, lam, Y, previous):
     P = _apply(Q, Y)
     lam = _rayleigh(P, Y, speed, lam)
+    converged = np.zeros(lam.shape, dtype=bool)
     for _ in range(MAX_STEPS):
         rhs = 2 * lam * P[0] + P[1] - 1j * speed * P[2]
         Y = _solve(lambda shift: _pencil(Q, shift, speed), lam, rhs)
@@ -186,11 +198,11 @@ def _rqi(Q, speed, lam, Y, previous=None):
         Y = Y / np.linalg.norm(Y, axis=0)
         P = _apply(Q, Y)
         new = _rayleigh(P, Y, speed, lam)
-        moved = np.abs(new - lam) <= STEP_TOL * np.abs(new)
+        converged = np.abs(new - lam) <= STEP_TOL * np.abs(new)
         lam = new
-        if moved.all():
-            return lam, Y, True
-    return lam, Y, bool(np.all(np.isfinite(lam)))
+        if converged.all():
+            break
+    return lam, Y, converged
 
 
 def _dense_reduced_eig(Q, speed):
@@ -213,9 +225,9 @@ def _lowest(values, whirl, count):
     return index[np.argsort(np.abs(values[index].imag), kind="stable")][:count]
 
 
-def _assign(values, vectors, previous_Y, whirls, n_modes):
+def _assign(values, vectors, previous_Y, whirls):
     """Dense fallback at one speed: per whirl, the branches' previous vectors matched to the
-    n_modes + 2 lowest candidates by MAC (optimal assignment)."""
+    lowest candidates (2 more than branches) by MAC (optimal assignment)."""
     from scipy.optimize import linear_sum_assignment
 
     lam = np.empty(len(whirls), dtype=complex)
@@ -224,7 +236,7 @@ def _assign(values, vectors, previous_Y, whirls, n_modes):
         columns = [b for b, w in enumerate(whirls) if w == whirl]
         if not columns:
             continue
-        candidates = _lowest(values, whirl, n_modes + 2)
+        candidates = _lowest(values, whirl, len(columns) + 2)
         if len(candidates) < len(columns):
             raise ReductionFailed(f"fewer than {len(columns)} {whirl} modes in the basis")
         A, B = previous_Y[:, columns], vectors[:, candidates]
@@ -237,73 +249,140 @@ def _assign(values, vectors, previous_Y, whirls, n_modes):
 
 
 def _continue(reduced, speeds, n_modes):
-    """Eigenvalues (S, B) and reduced vectors (S, m, B) along the branches: continuation over
-    every STRIDE-th speed, then all speeds between in one batched RQI step from the linear
-    interpolation of their neighbours (a speed that fails the checks is redone in sequence)."""
-    whirls = ("forward",) * n_modes + ("backward",) * n_modes
+    """Eigenvalues (S, B) and reduced vectors (S, m, B) along the branches, and their whirl.
+
+    MARGIN more branches per whirl than asked for are followed, so that a branch that jumps to
+    the next mode above lands on a followed one and is caught (two branches on one eigenvalue).
+    Continuation over every STRIDE-th speed, then all speeds between in one batched RQI step
+    from the linear interpolation of their neighbours. A step that fails the checks
+    (`_continuous`) is redone speed by speed, with the dense reduced solve and MAC assignment
+    at a speed where that fails too.
+    """
     values, vectors = _dense_reduced_eig(reduced.at(0), speeds[0])
-    start = np.concatenate([_lowest(values, "forward", n_modes),
-                            _lowest(values, "backward", n_modes)])
-    if len(start) < 2 * n_modes:
+    forward = _lowest(values, "forward", n_modes + MARGIN)
+    backward = _lowest(values, "backward", n_modes + MARGIN)
+    if min(len(forward), len(backward)) < n_modes:
         raise ReductionFailed("the basis holds fewer low modes than asked for")
-    S, B = len(speeds), 2 * n_modes
-    lams = np.empty((S, B), dtype=complex)
-    Ys = np.empty((S, vectors.shape[0], B), dtype=complex)
+    whirls = ("forward",) * len(forward) + ("backward",) * len(backward)
+    start = np.concatenate([forward, backward])
+    S, B = len(speeds), len(start)
+    lams = np.full((S, B), np.nan, dtype=complex)
+    Ys = np.full((S, vectors.shape[0], B), np.nan, dtype=complex)
     # Polished by RQI: the dense solve of a badly scaled state matrix loses the low modes'
     # digits (absolute error ~ eps * highest frequency^2 of the basis).
     lams[0], Ys[0], _ = _rqi(reduced.at(0), speeds[0], values[start], vectors[:, start])
     anchors = sorted(set(range(0, S, STRIDE)) | {S - 1})
+    solved = np.zeros(S, dtype=bool)
+    solved[0] = True
     for k in range(1, len(anchors)):
-        _step(reduced, speeds, lams, Ys, anchors[k], anchors[max(k - 2, 0)], anchors[k - 1],
-              whirls, n_modes)
-    between = np.array([s for s in range(S) if s not in set(anchors)], dtype=int)
+        last, s = anchors[k - 1], anchors[k]
+        if _step(reduced, speeds, lams, Ys, s, anchors[max(k - 2, 0)], last, whirls):
+            solved[s] = True
+            continue
+        for t in range(last + 1, s + 1):  # the interval in single grid steps
+            before = t - 2 if t >= 2 and solved[t - 2] else t - 1
+            _step(reduced, speeds, lams, Ys, t, before, t - 1, whirls, fallback=True)
+            solved[t] = True
+    between = np.flatnonzero(~solved)
     if len(between):
-        upper = np.searchsorted(anchors, between)
-        a0, a1 = np.asarray(anchors)[upper - 1], np.asarray(anchors)[upper]
-        t = ((speeds[between] - speeds[a0]) / (speeds[a1] - speeds[a0]))[:, None]
-        guess_lam = ((1 - t) * lams[a0] + t * lams[a1]).ravel()
-        guess_Y = (1 - t[:, None]) * Ys[a0] + t[:, None] * Ys[a1]  # (N, m, B)
+        nodes = np.flatnonzero(solved)
+        upper = np.searchsorted(nodes, between)
+        below, above = nodes[upper - 1], nodes[upper]
+        t = ((speeds[between] - speeds[below]) / (speeds[above] - speeds[below]))[:, None]
+        guess_lam = (1 - t) * lams[below] + t * lams[above]  # (N, B)
+        guess_Y = (1 - t[:, None]) * Ys[below] + t[:, None] * Ys[above]  # (N, m, B)
         guess_Y = np.moveaxis(guess_Y, 0, 1).reshape(guess_Y.shape[1], -1)  # (m, N*B)
         guess_Y = guess_Y / np.linalg.norm(guess_Y, axis=0)
         column_speed = np.repeat(speeds[between], B)
-        lam, Y, _ = _rqi(reduced.at(np.repeat(between, B)), column_speed, guess_lam, guess_Y,
-                         previous=guess_Y)
+        lam, Y, converged = _rqi(reduced.at(np.repeat(between, B)), column_speed,
+                                 guess_lam.ravel(), guess_Y, previous=guess_Y)
         lams[between] = lam.reshape(-1, B)
         Ys[between] = np.moveaxis(Y.reshape(Y.shape[0], -1, B), 1, 0)
-        ok = _continuous(lam.reshape(-1, B), Y.reshape(Y.shape[0], -1, B),
-                         guess_Y.reshape(Y.shape[0], -1, B), whirls)
+        ok = converged.reshape(-1, B).all(axis=1) & _continuous(
+            lam.reshape(-1, B), Y.reshape(Y.shape[0], -1, B),
+            guess_Y.reshape(Y.shape[0], -1, B), whirls, guess_lam)
         for s in between[~ok]:
-            _step(reduced, speeds, lams, Ys, s, max(s - 2, 0), s - 1, whirls, n_modes)
+            _step(reduced, speeds, lams, Ys, s, max(s - 2, 0), s - 1, whirls, fallback=True)
     return lams, Ys, whirls
 
 
-def _step(reduced, speeds, lams, Ys, s, before, last, whirls, n_modes):
-    """Continue the branches from speed index `last` (and `before`, for the predictor) to s."""
+def _step(reduced, speeds, lams, Ys, s, before, last, whirls, fallback=False):
+    """Continue the branches from speed index `last` (and `before`, for the predictor) to s.
+    Returns whether the RQI step passed the checks; with `fallback`, a failed step is replaced
+    by the dense reduced solve with MAC assignment (then polished by RQI)."""
+    guess_lam, guess_Y = lams[last], Ys[last]
     if before != last:
+        # Linear extrapolation; the vector's at most over one previous interval (on a
+        # geometric grid the next interval can be much longer than the last).
         step = (speeds[s] - speeds[last]) / (speeds[last] - speeds[before])
         guess_lam = lams[last] + step * (lams[last] - lams[before])
-        guess_Y = Ys[last] + step * (Ys[last] - Ys[before])
-    else:
-        guess_lam, guess_Y = lams[last], Ys[last]
+        guess_Y = Ys[last] + min(step, 1.0) * (Ys[last] - Ys[before])
     guess_Y = guess_Y / np.linalg.norm(guess_Y, axis=0)
-    lam, Y, ok = _rqi(reduced.at(s), speeds[s], guess_lam, guess_Y, previous=Ys[last])
-    if not ok or not _continuous(lam, Y, Ys[last], whirls):
+    lam, Y, converged = _rqi(reduced.at(s), speeds[s], guess_lam, guess_Y, previous=Ys[last])
+    ok = bool(converged.all()) and _continuous(lam, Y, Ys[last], whirls, guess_lam)
+    if not ok and fallback:
+        found = _substeps(reduced, speeds, lams[last], Ys[last], last, s, whirls)
+        if found is not None:
+            lams[s], Ys[s] = found
+            return False
         values, vectors = _dense_reduced_eig(reduced.at(s), speeds[s])
-        lam, Y = _assign(values, vectors, Ys[last], whirls, n_modes)
-        lam, Y, _ = _rqi(reduced.at(s), speeds[s], lam, Y, previous=Ys[last])
-    lams[s], Ys[s] = lam, Y
+        lam, Y = _assign(values, vectors, Ys[last], whirls)
+        lam, Y, converged = _rqi(reduced.at(s), speeds[s], lam, Y, previous=Ys[last])
+        if not converged.all():
+            raise ReductionFailed(f"Rayleigh quotient iteration did not converge at "
+                                  f"{speeds[s]:.6g} rad/s")
+    if ok or fallback:
+        lams[s], Ys[s] = lam, Y
+    return ok
 
 
-def _continuous(lam, Y, previous, whirls):
-    """Whether each speed's step kept its branches: lam (..., B), Y and previous (m, ..., B).
-    Every vector stays close to its predecessor (MAC), keeps its whirl, and no two branches
-    fall on one eigenvalue."""
+def _substeps(reduced, speeds, lam, Y, last, s, whirls):
+    """(lambda, Y) at speed index s continued from `last` in 2, 4, ..., MAX_SUBSTEPS equal
+    substeps (step-size control of the path following; between grid speeds the reduced
+    matrices of a coupled model are interpolated linearly: only the path uses them, the end
+    point is solved with those of speed s). None when no subdivision passes the checks."""
+    Q0, Q1 = reduced.at(last), reduced.at(s)
+    count = 2
+    while count <= MAX_SUBSTEPS:
+        points = np.linspace(0.0, 1.0, count + 1)[1:]
+        history = [(lam, Y)]
+        for t in points:
+            speed = (1 - t) * speeds[last] + t * speeds[s]
+            Q = Q1 if t == 1.0 else (1 - t) * Q0 + t * Q1
+            if len(history) > 1:  # linear extrapolation over equal substeps
+                guess_lam = 2 * history[-1][0] - history[-2][0]
+                guess_Y = 2 * history[-1][1] - history[-2][1]
+            else:
+                guess_lam, guess_Y = history[-1]
+            guess_Y = guess_Y / np.linalg.norm(guess_Y, axis=0)
+            new_lam, new_Y, converged = _rqi(Q, speed, guess_lam, guess_Y,
+                                             previous=history[-1][1])
+            if not (converged.all() and _continuous(new_lam, new_Y, history[-1][1], whirls,
+                                                    guess_lam)):
+                break
+            history.append((new_lam, new_Y))
+        else:
+            return history[-1]
+        count *= 2
+    return None
+
+
+def _continuous(lam, Y, previous, whirls, guess):
+    """Whether each speed's step kept its branches: lam, guess (..., B), Y and previous
+    (m, ..., B). Every vector stays close to its predecessor (MAC >= MIN_MAC), keeps its
+    whirl, no two branches fall on one eigenvalue, and none moved from its prediction by more
+    than MAX_MOVE of the distance from the prediction to the nearest other prediction (a
+    corrector that lands on a neighbouring mode)."""
     mac = np.abs(np.sum(previous.conj() * Y, axis=0)) ** 2
     forward = np.array([w == "forward" for w in whirls])
+    diagonal = np.arange(len(whirls))
     gaps = np.abs(lam[..., :, None] - lam[..., None, :])
-    gaps[..., np.arange(len(whirls)), np.arange(len(whirls))] = np.inf
+    gaps[..., diagonal, diagonal] = np.inf
+    spacing = np.abs(guess[..., :, None] - guess[..., None, :])
+    spacing[..., diagonal, diagonal] = np.inf
     ok = (np.all(mac >= MIN_MAC, axis=-1) & np.all((lam.imag > 0) == forward, axis=-1)
-          & np.all(gaps > 1e-7 * np.abs(lam)[..., :, None], axis=(-2, -1)))
+          & np.all(gaps > 1e-7 * np.abs(lam)[..., :, None], axis=(-2, -1))
+          & np.all(np.abs(lam - guess) <= MAX_MOVE * spacing.min(axis=-1), axis=-1))
     return ok if ok.ndim else bool(ok)
 
 
@@ -339,13 +418,17 @@ def branches(structures, speeds, n_modes, rtol=RTOL) -> Branches:
     structures = list(structures)
     if not all(is_symmetric(s) for s in (structures[0], structures[-1])):
         raise ReductionFailed("the matrices are not symmetric (complex-symmetric QEP needed)")
-    W = reduction_basis(structures[0], n_modes)
+    followed = n_modes + MARGIN
+    W = reduction_basis(structures[0], followed)
     if len(structures) > 1:  # speed-dependent matrices: the modes at the top speed join
-        W = _orthonormal(reduction_basis(structures[-1], n_modes), keep=W)
+        W = _orthonormal(reduction_basis(structures[-1], followed), keep=W)
     checks = sorted({0, len(speeds) // 2, len(speeds) - 1})
     for rounds in range(MAX_ROUNDS + 1):
         reduced = _Reduced(W, structures)
         lams, Ys, whirls = _continue(reduced, speeds, n_modes)
+        # The branches asked for: the n_modes lowest per whirl (the margin ones only watch).
+        keep = [b for b, w in enumerate(whirls) if whirls[:b].count(w) < n_modes]
+        lams, Ys, whirls = lams[:, keep], Ys[:, :, keep], tuple(whirls[b] for b in keep)
         worst, new = 0.0, []
         for s in checks:
             structure = structures[s if len(structures) > 1 else 0]

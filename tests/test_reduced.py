@@ -121,7 +121,34 @@ def test_a_branch_jump_is_detected():
     Y /= np.linalg.norm(Y, axis=0)
     lam = np.array([-1 + 100j, -1 + 200j, -1 - 90j, -1 - 180j])
     whirls = ("forward", "forward", "backward", "backward")
-    assert reduced._continuous(lam, Y, Y, whirls)
-    assert not reduced._continuous(lam, Y[:, [1, 0, 2, 3]], Y, whirls)  # vectors swapped
-    assert not reduced._continuous(lam[[0, 0, 2, 3]], Y, Y, whirls)  # two on one eigenvalue
-    assert not reduced._continuous(lam.conj(), Y, Y, whirls)  # whirl flipped
+    assert reduced._continuous(lam, Y, Y, whirls, lam)
+    assert not reduced._continuous(lam, Y[:, [1, 0, 2, 3]], Y, whirls, lam)  # vectors swapped
+    assert not reduced._continuous(lam[[0, 0, 2, 3]], Y, Y, whirls, lam)  # two on one value
+    assert not reduced._continuous(lam.conj(), Y, Y, whirls, lam)  # whirl flipped
+    # the corrector moved by 40 % of the distance to the neighbouring prediction
+    jumped = lam + np.array([40j, 0, 0, 0])
+    assert not reduced._continuous(jumped, Y, Y, whirls, lam)
+    assert reduced._continuous(lam + np.array([20j, 0, 0, 0]), Y, Y, whirls, lam)
+
+
+@pytest.mark.parametrize("name, top_rpm, count, n_modes, grid", [
+    ("friswell_5_9_9", 12000, 40, 2, "linear"),  # a branch jumped over 6 grid steps
+    ("friswell_5_9_9", 40000, 20, 2, "linear"),
+    ("friswell_5_9_9", 40000, 15, 6, "geometric"),
+    ("disc_rotor", 300000, 20, 4, "linear"),  # a mode skipped, its critical speed lost
+    ("disc_rotor", 300000, 10, 6, "geometric")])
+def test_coarse_grids_follow_the_branches_of_a_fine_dense_diagram(name, top_rpm, count,
+                                                                  n_modes, grid):
+    """Cases found by review: on coarse grids the reduced path must follow the branches that a
+    dense diagram on a 400-speed grid through the same speeds follows (the dense path itself
+    mis-tracks the second case on its coarse grid)."""
+    model = model_of(name)
+    speeds = ro.rad_s(np.linspace(0, top_rpm, count) if grid == "linear"
+                      else np.geomspace(10, top_rpm, count))
+    fine = np.union1d(speeds, np.linspace(speeds[0], speeds[-1], 400))
+    truth = ro.campbell(model, fine, n_modes, critical=False, method="dense")
+    index = np.searchsorted(fine, speeds)
+    lam_truth = (truth.decay_rates + 1j * truth.frequencies)[index]
+    fast = ro.campbell(model, speeds, n_modes, critical=False, method="reduced")
+    lam_fast = fast.decay_rates + 1j * fast.frequencies
+    assert np.max(np.abs(lam_fast - lam_truth) / np.abs(lam_truth)) < 1e-8
