@@ -592,8 +592,9 @@ def first_onset(model, speeds, parameters=None):
     eigenvalues alone and only up to the first clearly unstable grid speed (the speeds above
     cannot change the map's result); inside it the implicit onset solve, polished to 1e-10 on
     the followed branch (`_polished_onset`) and checked. Where a check fails, and for the
-    statuses other than "stable" and "onset", the map itself (`stability_map`, bisection). Measured on the paper rotor's Monte Carlo study: 16 x faster per
-    sample than the map, onset equal to the map's to 3.7e-8 (docs/sweeps.md).
+    statuses other than "stable" and "onset", the map itself (`stability_map`, bisection).
+    Measured on the paper rotor's Monte Carlo study (docs/sweeps.md): onset equal to the
+    map's to 3.6e-8 relative, no fallback in 999 of 1000 samples.
     """
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or len(speeds) < 2 or np.any(np.diff(speeds) <= 0):
