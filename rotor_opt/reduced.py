@@ -14,12 +14,15 @@ the 2n state matrix costs O(n^3) per speed and returns all 2n modes.
 2. Galerkin projection W^T T W: a QEP of size m. M, C, G, K, Cr are real symmetric in Genta's
    complex coordinates, so T is complex symmetric (T^T = T): the left eigenvector (y^T T = 0)
    equals the right one, and a Ritz value is accurate to the square of the basis error.
-3. Continuation from speed to speed: predictor = linear extrapolation of (lambda, y);
-   corrector = Rayleigh quotient iteration for a complex-symmetric QEP: lambda = the root of
-   y^T T(lambda) y = 0 nearest to the prediction, then y <- T(lambda)^-1 T_lambda(lambda) y
-   (Lancaster 1966; Ruhe 1973, SIAM J. Numer. Anal. 10; locally cubic). A step whose vector
-   turns (MAC < MIN_MAC to the previous speed) or whose branches meet is redone by a dense eigen
-   solve of the small reduced problem, with MAC assignment.
+3. Continuation from speed to speed, of the branches asked for and MARGIN more per whirl:
+   predictor = linear extrapolation of (lambda, y); corrector = Rayleigh quotient iteration
+   for a complex-symmetric QEP: lambda = the root of y^T T(lambda) y = 0 nearest to the
+   prediction, then y <- T(lambda)^-1 T_lambda(lambda) y (Lancaster 1966; Ruhe 1973, SIAM J.
+   Numer. Anal. 10; locally cubic). A step is rejected when RQI did not converge, a vector
+   turns (MAC < MIN_MAC to the previous speed), two branches meet, or a corrector moved by more
+   than MAX_MOVE of the distance to the nearest other prediction (it landed on a neighbour);
+   it is then subdivided (step-size control), and only as a last resort redone by a dense
+   eigen solve of the small reduced problem with MAC assignment.
 4. Verification: at the first, middle and last speed every Ritz pair takes one such step on the
    FULL model; the change of lambda estimates its error (the step converges cubically). Above
    `rtol` the corrected full vectors join the basis and the branches are recomputed, at most
