@@ -36,15 +36,26 @@ def read_targets(entry):
     return tuple(targets), kinds.pop()
 
 
+def variable_entries(table, section):
+    """(name, entry, targets, kind) of every [<section>.variables.NAME] table (design and Monte
+    Carlo variables alike); the caller reads the rest of each entry and finishes it."""
+    variables_table = table.table("variables", required=True)
+    entries = []
+    for name in list(variables_table.data):
+        entry = variables_table.table(name)
+        entries.append((name, entry, *read_targets(entry)))
+    variables_table.finish()
+    if not entries:
+        raise ProblemError(table.source, f"{section}.variables", "needs at least one variable")
+    return entries
+
+
 def read_design(root, problem, locate):
     table = root.table("design")
     if table is None:
         return problem
-    variables_table = table.table("variables", required=True)
     variables = []
-    for name in list(variables_table.data):
-        entry = variables_table.table(name)
-        targets, kind = read_targets(entry)
+    for name, entry, targets, kind in variable_entries(table, "design"):
         lower = entry.quantity("lower", kind, required=True)
         upper = entry.quantity("upper", kind, required=True)
         initial = entry.quantity("initial", kind)
@@ -58,9 +69,6 @@ def read_design(root, problem, locate):
 
         variables.append(DesignVariable(name, tuple(targets), lower, upper, initial, unit,
                                         KINDS[kind][1].replace(" ", "")))
-    variables_table.finish()
-    if not variables:
-        raise ProblemError(table.source, "design.variables", "needs at least one variable")
 
     objective = table.string("objective", default="maximize_onset_speed", allowed=OBJECTIVES)
     operating = table.quantity("operating_speed", "speed", required=True, positive=True)

@@ -19,7 +19,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from ..errors import ProblemError
-from .design import read_targets
+from .design import variable_entries
 from .problem import EXTENSIONS, parse_speed_range
 
 DISTRIBUTIONS = ("normal", "uniform")
@@ -50,11 +50,8 @@ def read_montecarlo(root, problem, locate):
     table = root.table("montecarlo")
     if table is None:
         return problem
-    variables_table = table.table("variables", required=True)
     variables = []
-    for name in list(variables_table.data):
-        entry = variables_table.table(name)
-        targets, kind = read_targets(entry)
+    for name, entry, targets, kind in variable_entries(table, "montecarlo"):
         distribution = entry.string("distribution", required=True, allowed=DISTRIBUTIONS)
         lower = entry.quantity("lower", kind, required=distribution == "uniform")
         upper = entry.quantity("upper", kind, required=distribution == "uniform")
@@ -70,9 +67,6 @@ def read_montecarlo(root, problem, locate):
         entry.finish()
         variables.append(RandomVariable(name, tuple(targets), distribution, mean, std, lower,
                                         upper))
-    variables_table.finish()
-    if not variables:
-        raise ProblemError(table.source, "montecarlo.variables", "needs at least one variable")
     operating = table.quantity("operating_speed", "speed", positive=True)
     sweep = table.raw("speed_range")
     sweep = parse_speed_range(sweep, table.source, table.where("speed_range")) if sweep \
