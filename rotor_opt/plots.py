@@ -5,6 +5,8 @@ of the CLI).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .units import rpm
@@ -64,14 +66,20 @@ def label_positions(values, span, gap=0.04):
     return offsets
 
 
-def plot_campbell(result, ax=None, title=None):
+def plot_campbell(result, ax=None, title=None, operating_range=None):
     """Campbell diagram: whirl frequencies against speed (rpm), the 1X line, critical speeds.
     The branches carry the table's labels (F1, B1, M1: result.labels); nearby critical-speed
-    labels are stacked, not printed over each other; the legend sits beside the axes."""
+    labels are stacked, not printed over each other; the legend sits beside the axes;
+    `operating_range` (min, max rad/s) shaded."""
     plt = pyplot()
     fig = ax.figure if ax is not None else plt.figure(figsize=(8, 5))
     ax = ax or fig.add_subplot(111)
     speeds = rpm(result.speeds)
+    if operating_range is not None:
+        low, high = (rpm(w) for w in operating_range)
+        if high - low < 1e-3 * max(high, 1.0):  # one speed: a narrow band to see it
+            low, high = 0.99 * low, 1.01 * high
+        ax.axvspan(low, high, color="0.85", label="operating range")
     for b, (whirl, label) in enumerate(zip(result.whirl, result.labels)):
         style_ = {"forward": "-", "backward": "--"}.get(whirl, "-.")
         ax.plot(speeds, result.frequencies[:, b], style_, color=f"C{b % 10}",
@@ -79,12 +87,19 @@ def plot_campbell(result, ax=None, title=None):
     ax.plot(speeds, result.speeds, "k:", label="1X")
     critical = sorted(result.critical_speeds, key=lambda c: c.speed_rad_s)
     span = float(np.ptp(speeds)) or 1.0
-    for c, dy in zip(critical, label_positions([rpm(c.speed_rad_s) for c in critical], span)):
+    # a label is ~12 % of the axis wide: closer crossings are stacked
+    for c, dy in zip(critical, label_positions([rpm(c.speed_rad_s) for c in critical], span,
+                                               gap=0.12)):
         x = rpm(c.speed_rad_s)
         ax.plot(x, c.speed_rad_s, "o", color="red", ms=5)
         ax.annotate(f"{x:.0f} rpm ({result.labels[c.branch]})", (x, c.speed_rad_s),
                     textcoords="offset points", xytext=(5, dy), fontsize=7)
-    top = np.nanmax(result.frequencies) if np.isfinite(result.frequencies).any() else 1
+    # the frequencies that can meet the 1X line and a margin above: up to twice the top
+    # speed, or the lowest branch if that lies higher (a stiff rotor's first mode)
+    finite = result.frequencies[np.isfinite(result.frequencies)]
+    top = float(np.max(finite)) if finite.size else 1.0
+    lowest = float(np.nanmin(np.nanmax(result.frequencies, axis=0))) if finite.size else 1.0
+    top = min(top, max(2.0 * float(np.max(result.speeds)), 1.2 * lowest))
     ax.set_ylim(0, 1.05 * top)
     ax.set_xlabel("speed [rpm]")
     ax.set_ylabel("natural frequency [rad/s]")
@@ -113,15 +128,21 @@ def plot_mode_shapes(result, count=4, ax=None):
     return fig
 
 
-def plot_unbalance(result, title=None):
+def plot_unbalance(result, title=None, limits=None):
     """Bode plot: 0-peak amplitude (the orbit's major semi-axis) and phase (unwrapped along the
-    speed, so one physics reads as one curve) at each position against speed."""
+    speed, so one physics reads as one curve) at each position against speed; `limits`
+    {node: radial clearance [m]} drawn as dashed lines (the allowable where a position lies in
+    the gap)."""
     plt = pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
     speeds = rpm(result.speeds)
     for k, z in enumerate(result.positions):
-        top.semilogy(speeds, 1e6 * result.amplitude[:, k], label=f"z = {1e3 * z:.1f} mm")
+        line, = top.semilogy(speeds, 1e6 * result.amplitude[:, k], label=f"z = {1e3 * z:.1f} mm")
         bottom.plot(speeds, np.degrees(np.unwrap(result.phase[:, k])))
+        node = result.nodes[k]
+        if limits and node in limits:
+            top.axhline(1e6 * limits[node], color=line.get_color(), ls="--", lw=0.8,
+                        label=f"clearance at z = {1e3 * z:.1f} mm")
     top.set_ylabel("amplitude, 0-peak [µm]")
     bottom.set_ylabel("phase [deg] (unwrapped)")
     bottom.set_xlabel("speed [rpm]")
@@ -285,3 +306,120 @@ def save(fig, path):
 
     plt.close(fig)
     return path
+
+
+def plot_rotor_drawing(problem, ax=None):
+    """The rotor to scale: each shaft section a rectangle (length x diameter), discs from their
+    geometry (or a bar for inertial data), supports as triangles, the confined length shaded."""
+    from matplotlib.patches import Polygon, Rectangle
+
+    plt = pyplot()
+    fig = ax.figure if ax is not None else plt.figure(figsize=(9, 3.2))
+    ax = ax or fig.add_subplot(111)
+    z, top = 0.0, 0.0
+    for k, section in enumerate(problem.sections):
+        r = 1e3 * section.outer_diameter / 2
+        ax.add_patch(Rectangle((1e3 * z, -r), 1e3 * section.length, 2 * r, facecolor="0.75",
+                               edgecolor="k", lw=0.8))
+        if section.inner_diameter > 0:
+            ri = 1e3 * section.inner_diameter / 2
+            ax.add_patch(Rectangle((1e3 * z, -ri), 1e3 * section.length, 2 * ri,
+                                   facecolor="white", edgecolor="k", lw=0.4))
+        z += section.length
+        top = max(top, r)
+    for disc in problem.discs:
+        if disc.from_geometry:
+            r, width = 1e3 * disc.outer_diameter / 2, 1e3 * disc.thickness
+        else:  # inertial data only: a disc of the same mass and diametral inertia's radius
+            r, width = max(2.0 * top, 1e3 * math.sqrt(max(4 * disc.diametral_inertia
+                                                          / max(disc.mass, 1e-300), 0.0))), 2.0
+        ax.add_patch(Rectangle((1e3 * disc.position - width / 2, -r), width, 2 * r,
+                               facecolor="C0", alpha=0.6, edgecolor="k", lw=0.8))
+        top = max(top, r)
+    for gap in problem.confinements:
+        ax.axvspan(1e3 * gap.start, 1e3 * gap.end, color="C1", alpha=0.15,
+                   label=f"gap {gap.name}: clearance {1e3 * gap.clearance:.3g} mm")
+    size = 0.25 * top if top else 1.0
+    for support in problem.supports:
+        x = 1e3 * support.position
+        start, section_r = 0.0, top
+        for section in problem.sections:  # the shaft's radius where the support sits
+            if start - 1e-12 <= support.position <= start + section.length + 1e-12:
+                section_r = 1e3 * section.outer_diameter / 2
+            start += section.length
+        for y0, sign in ((-section_r, -1), (section_r, 1)):
+            ax.add_patch(Polygon([(x, y0), (x - size / 2, y0 + sign * size),
+                                  (x + size / 2, y0 + sign * size)], closed=True,
+                                 facecolor="C3", edgecolor="k", lw=0.6))
+        ax.annotate(support.name, (x, -section_r - 1.4 * size), ha="center", fontsize=7)
+    ax.set_xlim(-0.05 * 1e3 * z, 1.05 * 1e3 * z)
+    ax.set_ylim(-1.8 * top - size, 1.8 * top + size)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("axial position [mm]")
+    ax.set_ylabel("radius [mm]")
+    ax.set_title(f"{problem.name}: the rotor to scale")
+    style(ax)
+    return fig
+
+
+def plot_orbits_along_rotor(result, count=4, ax=None):
+    """Mode shapes as orbits along the rotor: the major semi-axis of each node's orbit
+    (largest 1) for the lowest whirling modes, a marker per node for its whirl (o forward,
+    x backward, . planar)."""
+    plt = pyplot()
+    fig = ax.figure if ax is not None else plt.figure(figsize=(8, 4))
+    ax = ax or fig.add_subplot(111)
+    z = 1e3 * np.asarray(result.node_positions)
+    markers = {"forward": "o", "backward": "x", "planar": "."}
+    for k, mode in enumerate([m for m in result.modes if m.whirl != "none"][:count]):
+        major, _, _, whirl = mode.orbits
+        major = major / max(float(np.max(major)), 1e-300)
+        color = f"C{k % 10}"
+        ax.plot(z, major, "-", color=color,
+                label=f"{mode.frequency_rad_s:.0f} rad/s, {mode.whirl} (log dec "
+                      f"{mode.log_dec:.3g})")
+        for kind, marker in markers.items():
+            chosen = np.asarray(whirl) == kind
+            if np.any(chosen):
+                ax.plot(z[chosen], major[chosen], marker, color=color, ms=4, ls="none")
+    ax.set_xlabel("axial position [mm]")
+    ax.set_ylabel("orbit major semi-axis (largest 1)")
+    ax.set_title(f"Mode shapes at {rpm(result.speed):.0f} rpm (o forward, x backward)")
+    style(ax, legend_outside=True)
+    fig.tight_layout()
+    return fig
+
+
+def plot_first_page(report):
+    """The report's first page: title, the key numbers (critical speeds against the operating
+    range, the onset, the gap at the maximum continuous speed) and the rotor drawing."""
+    plt = pyplot()
+    data = report.as_dict()
+    fig = plt.figure(figsize=(8.27, 11.69))  # A4
+    fig.text(0.08, 0.95, f"Rotordynamic report: {report.problem.name}", fontsize=16,
+             weight="bold")
+    low, high = data["operating_range_rpm"]
+    lines = [f"Operating range {low:.0f}-{high:.0f} rpm; rotor mass "
+             f"{data['summary']['rotor_mass_kg']:.4g} kg; {data['summary']['dofs']} DOFs, "
+             f"{data['summary']['coupling']} coupling.", "", "Critical speeds (API 684):"]
+    for c in data["critical_speeds"]:
+        af = "n/a" if c["amplification_factor"] is None else f"{c['amplification_factor']:.2f}"
+        lines.append(f"  {c['speed_rpm']:9.0f} rpm  {c['branch']:>3}  AF {af:>6}  SM "
+                     f"{c['separation_margin_percent']:6.1f} % (required "
+                     f"{c['required_separation_margin_percent']:.1f} %)  "
+                     f"{'pass' if c['passed'] else 'FAIL'}")
+    if not data["critical_speeds"]:
+        lines.append("  none up to 1.5 x the maximum continuous speed")
+    lines.append("")
+    lines.append(f"Onset of instability: {data['onset']['speed_rpm']:.0f} rpm"
+                 if data["onset"] else f"Stable up to {data['stable_up_to_rpm']:.0f} rpm")
+    if data["gap_states"]:
+        state = min(data["gap_states"], key=lambda s: abs(s["speed_rpm"] - high))
+        lines.append(f"Gap at {state['speed_rpm']:.0f} rpm: {state['gap_temperature_K']:.1f} K, "
+                     f"{state['power_loss_W']:.3g} W, Re {state['reynolds']:.0f} "
+                     f"({state['regime']})")
+    lines.append(f"Validity warnings: {len(data['warnings'])} (listed in the report)")
+    fig.text(0.08, 0.90, "\n".join(lines), fontsize=9, family="monospace", va="top")
+    ax = fig.add_axes([0.08, 0.30, 0.84, 0.32])
+    plot_rotor_drawing(report.problem, ax=ax)
+    return fig

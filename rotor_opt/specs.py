@@ -133,6 +133,8 @@ class Analysis:
     speed: float = 0.0  # rad/s
     speeds: tuple[float, float, int] | None = None  # (start, stop, count), rad/s
     response_nodes: tuple[int, ...] = ()
+    # (minimum, maximum continuous) operating speed [rad/s] (API 684); None: the speed alone
+    operating_range: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)

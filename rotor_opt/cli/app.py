@@ -13,7 +13,7 @@ import argparse
 import contextlib
 import sys
 
-from . import (campbell, codegen, modes, optimize, paper, stability, steady, studies,
+from . import (campbell, codegen, modes, optimize, paper, report, stability, steady, studies,
                unbalance)
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_SOLVER, EXIT_INFEASIBLE = 0, 1, 2, 3, 4
@@ -21,7 +21,8 @@ EXIT_INTERRUPTED = 130
 
 # The commands, in the order of `rotor-opt --help`; each module has add_parser(subparsers),
 # which registers its subcommands with set_defaults(run=...).
-COMMANDS = (modes, campbell, unbalance, steady, stability, paper, optimize, codegen, studies)
+COMMANDS = (modes, campbell, unbalance, steady, stability, paper, report, optimize, codegen,
+            studies)
 
 
 def build_parser():

@@ -236,9 +236,21 @@ def gap_summary(model, speed):
     from ..flow import flow_regime
 
     state["regime"] = flow_regime(state["reynolds"], state["taylor"])
+    # JSON keys with their units beside the library's names
+    for key in ("gap_temperature", "rotor_temperature", "stator_temperature",
+                "housing_temperature"):
+        state[f"{key}_K"] = state[key]
+    state.update(power_loss_W=state["power_loss"], air_density_kg_m3=state["air_density"],
+                 air_viscosity_Pa_s=state["air_viscosity"])
+    if float(speed) == 0.0:
+        # f is P / (pi rho w^3 r^4 l): undefined at rest (the value is the laminar law at the
+        # floored Reynolds number 1e-3, a number without meaning)
+        state["friction_coefficient"] = None
     text = (f"gap: {state['gap_temperature']:.1f} K, friction loss {state['power_loss']:.2f} W, "
             f"Re {state['reynolds']:.0f}, Ta {state['taylor']:.3g} ({state['regime']}), "
-            f"f {state['friction_coefficient']:.4g}, air {state['air_density']:.4f} kg/m^3")
+            + (f"f {state['friction_coefficient']:.4g}, " if state["friction_coefficient"]
+               is not None else "f n/a at rest, ")
+            + f"air {state['air_density']:.4f} kg/m^3")
     return state, text
 
 
@@ -352,3 +364,12 @@ def _flush_c_streams():
         ctypes.CDLL(None).fflush(None)
     except (OSError, AttributeError):
         pass
+
+
+def progress(args, text):
+    """A progress line on stderr for a command that runs longer than a few seconds: only on a
+    terminal and without --json (scripts and pipes get the results alone)."""
+    import sys
+
+    if sys.stderr.isatty() and not getattr(args, "json", False):
+        print(f"rotor-opt: {text} ...", file=sys.stderr, flush=True)

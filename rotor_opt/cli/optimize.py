@@ -58,7 +58,9 @@ def run(args):
     starts = [None] + [np.array([rng.uniform(v.lower, v.upper) for v in spec.variables])
                        for _ in range(args.starts - 1)]
     results, failures = [], []
-    for initial in starts:
+    for number, initial in enumerate(starts, 1):
+        if len(starts) > 1:
+            common.progress(args, f"start {number} of {len(starts)}")
         try:
             results.append(optimize(problem, spec, coupling=args.coupling,
                                     fluid_forces=args.fluid_forces, initial=initial,
@@ -123,6 +125,7 @@ def _run_front(problem, spec, args):
     """`--front A,B`: the trade-off front, as a table, JSON (`front`) and a plot."""
     from ..design import trade_off_front
 
+    common.progress(args, f"a front of {args.points} points")
     front = trade_off_front(problem, args.front, args.points, spec, coupling=args.coupling,
                             fluid_forces=args.fluid_forces)
     if args.plot:

@@ -1,4 +1,4 @@
-"""`rotor-opt paper`: the paper's Tables 1-3 and Figure 6 (rotor_opt.paper)."""
+"""`rotor-opt paper`: the paper's Tables 1-3 and Figures 6-7 (rotor_opt.paper)."""
 from __future__ import annotations
 
 from . import common
@@ -7,9 +7,9 @@ from . import common
 def add_parser(subparsers, parents):
     """Register `rotor-opt paper`."""
     parser = subparsers.add_parser("paper", parents=parents,
-                                   help="reproduce the paper's Tables 1-3 and Figure 6")
+                                   help="reproduce the paper's Tables 1-3 and Figures 6-7")
     parser.add_argument("--out", type=common.directory_path,
-                        help="directory for paper.md and figure6.png (default: out)")
+                        help="directory for paper.md, figure6.png, figure7.png (default: out)")
     parser.add_argument("--json", action="store_true", help="print the table rows as JSON")
     parser.add_argument("--problem", help="rotor file (default: the shipped paper_rotor.toml)")
     from ..fluid import VARIANTS
@@ -34,7 +34,9 @@ def run(args):
     problem = load_problem(args.problem or DEFAULT_PROBLEM)
     common.require(problem.confinements and problem.supports, problem.source, "confinement",
                    "the paper reproduction needs a rotor with supports and a [[confinement]]")
+    common.progress(args, "Tables 1-3 with every gap model")
     effects = reproduce_effects(problem, args.fluid_forces)
+    common.progress(args, "Figure 7 (stability maps)")
     maps = figure7(problem, args.fluid_forces)
     if args.json:
         common.dump_json({
@@ -49,6 +51,7 @@ def run(args):
             return
     out = common.make_directory(args.out or "out")
     speeds = rad_s(np.linspace(0, 150000, args.points))
+    common.progress(args, "Figure 6")
     curves = first_frequency_curves(problem, speeds, fluid_forces=args.fluid_forces)
     common.save_figure(plot_figure6(speeds, curves), out / "figure6.png")
     common.save_figure(plot_figure7(maps), out / "figure7.png")

@@ -353,5 +353,22 @@ def _analysis(root, locate):
                       f"{table.where('response_positions')}[{index}]", table.reading)
         node, _ = locate(probe)
         nodes.append(node)
+    operating_range = None
+    raw = table.raw("operating_range")
+    if raw is not None:
+        if not (isinstance(raw, list) and len(raw) == 2):
+            raise ProblemError(table.source, table.where("operating_range"),
+                               "must be [minimum, maximum continuous speed], e.g. "
+                               "['80000 rpm', '100000 rpm']")
+        values = []
+        for k, value in enumerate(raw):
+            probe = Table({"speed": value}, table.source,
+                          f"{table.where('operating_range')}[{k}]", table.reading)
+            values.append(probe.quantity("speed", "speed", required=True, nonnegative=True))
+        if not values[0] <= values[1]:
+            raise ProblemError(table.source, table.where("operating_range"),
+                               "the minimum speed must not exceed the maximum")
+        operating_range = tuple(values)
     table.finish()
-    return Analysis(speed=speed, speeds=speeds, response_nodes=tuple(nodes))
+    return Analysis(speed=speed, speeds=speeds, response_nodes=tuple(nodes),
+                    operating_range=operating_range)

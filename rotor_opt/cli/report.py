@@ -1,0 +1,39 @@
+"""`rotor-opt report PROBLEM --out DIR`: the API 684-style report (rotor_opt.report)."""
+from __future__ import annotations
+
+from . import common
+
+
+def add_parser(subparsers, parents):
+    """Register `rotor-opt report`."""
+    parser = subparsers.add_parser(
+        "report", parents=parents,
+        help="API 684-style report: critical speeds with margins, stability, modes, unbalance "
+             "response, the gap (HTML, Markdown, JSON)")
+    parser.add_argument("problem")
+    parser.add_argument("--out", type=common.directory_path, required=True,
+                        help="directory for report.html, report.md (+ PNGs), report.json")
+    parser.add_argument("--json", action="store_true", help="also print the numbers as JSON")
+    common.add_coupling_options(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args):
+    """Build and write the report; print where it went (or its numbers as JSON)."""
+    from ..report import build_report, write_report
+
+    problem = common.load_problem(args)
+    report = build_report(problem, coupling=args.coupling, fluid_forces=args.fluid_forces,
+                          progress=lambda text: common.progress(args, text))
+    out = write_report(report, common.make_directory(args.out))
+    if args.json:
+        common.dump_json(report.as_dict())
+        return
+    data = report.as_dict()
+    failed = [c for c in data["critical_speeds"] if not c["passed"]]
+    print(f"{problem.name}: {len(data['critical_speeds'])} critical speeds "
+          f"({len(failed)} below their required margin), "
+          + (f"onset {data['onset']['speed_rpm']:.0f} rpm" if data["onset"]
+             else f"stable up to {data['stable_up_to_rpm']:.0f} rpm")
+          + f", {len(data['warnings'])} validity warnings")
+    print(f"written: {out / 'report.html'}, {out / 'report.md'}, {out / 'report.json'}")
