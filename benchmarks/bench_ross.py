@@ -7,7 +7,8 @@ Rotors: problems/disc_rotor.toml (20 Timoshenko elements, one disc, two isotropi
 damping), problems/friswell_5_9_1.toml (Friswell et al. 2010, Example 5.9.1, six elements) and
 the disc rotor on general supports (anisotropic, cross-coupled, one bearing in a housing on
 its own mount: the real form, `general_disc_rotor`).
-ROSS gets the same elements, materials, discs (`DiskElement.from_geometry`) and bearings.
+ROSS gets the same elements, materials, discs (`DiskElement.from_geometry`) and bearings:
+the rotor of `rotor_opt.to_ross` (rotor_opt/io/ross.py), the one builder of a ROSS rotor.
 
 Measured (2026-12-15, benchmarks/results.txt): the general rotor's 8 lowest frequencies to
 2e-10 and its 50-speed Campbell diagram to 6e-9 relative; its Campbell time 0.8 x ROSS's
@@ -37,60 +38,6 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 N_COMPARE = 8  # lowest rotor_opt modes compared (forward and backward)
 CAMPBELL_SPEEDS = 50
 CAMPBELL_MODES = 6  # per whirl direction in rotor_opt; ROSS gets 2 x this many frequencies
-
-
-def ross_rotor(problem, rs):
-    """The ROSS model of a rotor_opt problem (one material, shaft sections, discs, supports)."""
-    materials = {}
-    for name, m in problem.materials.items():
-        materials[name] = rs.Material(name=f"bench_{name}", rho=m.density, E=m.youngs_modulus,
-                                      G_s=m.shear_modulus)
-    options = problem.rotor
-    shaft = []
-    for section in problem.sections:
-        for _ in range(section.elements):
-            shaft.append(rs.ShaftElement(
-                L=section.length / section.elements, idl=section.inner_diameter,
-                odl=section.outer_diameter, material=materials[section.material],
-                shear_effects=options.beam_model == "timoshenko",
-                rotary_inertia=options.rotary_inertia, gyroscopic=options.gyroscopic))
-    discs = []
-    for d in problem.discs:
-        if d.from_geometry:
-            discs.append(rs.DiskElement.from_geometry(
-                n=d.node, material=materials[d.material], width=d.thickness,
-                i_d=d.inner_diameter, o_d=d.outer_diameter))
-        else:
-            discs.append(rs.DiskElement(n=d.node, m=d.mass, Id=d.diametral_inertia,
-                                        Ip=d.polar_inertia))
-    bearings, masses = [], []
-    housings = {h.name: h for h in problem.housings}
-    link = len(problem.node_positions)  # ROSS numbers housing (link) nodes after the shaft's
-    for s in problem.supports:
-        n_link = None
-        if s.housing is not None:
-            h = housings[s.housing]
-            n_link, link = link, link + 1
-            masses.append(rs.PointMass(n=n_link, mx=h.mass, my=h.mass, mz=h.mass))
-            bearings.append(rs.BearingElement(n=n_link, **_coefficients(h)))
-        bearings.append(rs.BearingElement(n=s.node, n_link=n_link, **_coefficients(s)))
-    return rs.Rotor(shaft, discs, bearings, masses)
-
-
-def _coefficients(spec):
-    """ROSS BearingElement keywords of a support or housing spec (rotor_opt.specs)."""
-    if not getattr(spec, "general", True):
-        return dict(kxx=spec.stiffness, kyy=spec.stiffness, cxx=spec.damping,
-                    cyy=spec.damping)
-    keys = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
-    values = {k: np.array(getattr(spec, k)) if isinstance(getattr(spec, k), tuple)
-              else float(getattr(spec, k)) for k in keys}
-    if spec.speeds is not None:
-        # ROSS wants every coefficient as a table when there is one
-        n = len(spec.speeds)
-        values = {k: v if np.ndim(v) else np.full(n, v) for k, v in values.items()}
-        values["frequency"] = np.array(spec.speeds)
-    return values
 
 
 def _best(function, repeat):
@@ -123,7 +70,7 @@ def compare(problem, rs, repeat=5):
     model = ro.build_model(problem)
     speed = problem.analysis.speed
     ours = [m for m in ro.modal_analysis(model, speed).modes if m.whirl != "none"][:N_COMPARE]
-    rotor = ross_rotor(problem, rs)
+    rotor = ro.to_ross(problem)
     modal = rotor.run_modal(speed=speed, num_modes=4 * N_COMPARE + 12)
     theirs = list(zip(np.asarray(modal.wd, dtype=float), modal.whirl_direction()))
     rows = []
@@ -172,30 +119,9 @@ def compare(problem, rs, repeat=5):
                 campbell_diff=campbell_diff, form=model.form)
 
 
-def _import_ross():
-    """ROSS, imported with file descriptors 1 and 2 silenced: CoolProp (through ROSS's ccp)
-    prints a REFPROP banner from C at import."""
-    import os
-
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = os.dup(1), os.dup(2)
-    with open(os.devnull, "w") as null:
-        os.dup2(null.fileno(), 1)
-        os.dup2(null.fileno(), 2)
-        try:
-            import ross
-        finally:
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            os.close(saved[0])
-            os.close(saved[1])
-    return ross
-
-
 def main(argv=None):
     try:
-        rs = _import_ross()
+        rs = ro.io.ross.ross_package()
     except ImportError:
         print("bench_ross: ROSS is not installed (pip install -e '.[bench]'): skipped")
         return 0

@@ -23,6 +23,7 @@ from .design import DesignResult, InfeasibleDesign, optimize
 from .eigenpair import eigenpair_solver, eigenvalue_sensitivity
 from .errors import ConvergenceError, ProblemError, RotorOptError
 from .io import load_problem, problem_from_dict, shipped_problem
+from .io.ross import RossImport, read_ross, to_ross
 from .modal import ModalResult, Mode, modal_analysis
 from .matrices import Matrices
 from .model import RotorModel, build_model
@@ -48,4 +49,5 @@ __all__ = [
     "plot_stability_map", "stability_map", "stability_model",
     "DesignResult", "InfeasibleDesign", "optimize",
     "GapSpec", "ThermalSpec", "ThermalState", "solve_steady_state", "plot_steady_sweep",
+    "RossImport", "read_ross", "to_ross",
 ]

@@ -13,15 +13,16 @@ import argparse
 import contextlib
 import sys
 
-from . import (campbell, codegen, modes, optimize, paper, stability, steady, studies,
-               unbalance)
+from . import (campbell, codegen, import_ross, modes, optimize, paper, stability, steady,
+               studies, unbalance)
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_SOLVER, EXIT_INFEASIBLE = 0, 1, 2, 3, 4
 EXIT_INTERRUPTED = 130
 
 # The commands, in the order of `rotor-opt --help`; each module has add_parser(subparsers),
 # which registers its subcommands with set_defaults(run=...).
-COMMANDS = (modes, campbell, unbalance, steady, stability, paper, optimize, codegen, studies)
+COMMANDS = (modes, campbell, unbalance, steady, stability, paper, optimize, codegen, studies,
+            import_ross)
 
 
 def build_parser():
