@@ -334,8 +334,13 @@ def check_state(residual_norm, power_loss, max_temperature, speed, what="thermal
     tolerance = RESIDUAL_TOLERANCE if tolerance is None else tolerance
     residual_norm, power_loss = float(residual_norm), float(power_loss)
     max_temperature = float(max_temperature)
+    if not (math.isfinite(residual_norm) and math.isfinite(power_loss)):
+        raise ConvergenceError(f"{what} did not converge at speed {float(speed):.6g} rad/s: the "
+                               "Newton iteration reached non-finite temperatures (a runaway: "
+                               "friction heating far beyond what the casing conducts away; "
+                               "check the clearance and the speed)", residual=residual_norm)
     allowed = tolerance * max(abs(power_loss), 1.0)
-    if not (math.isfinite(residual_norm) and residual_norm <= allowed):
+    if not residual_norm <= allowed:
         raise ConvergenceError(f"{what} did not converge at speed {float(speed):.6g} rad/s "
                                f"(allowed residual {allowed:.3e} W)", residual=residual_norm)
     if not max_temperature < RUNAWAY_TEMPERATURE:
@@ -381,7 +386,9 @@ def steady_state_function(gap: GapSpec, thermal: ThermalSpec = ThermalSpec(), *,
         raise ValueError("plugin must be 'newton' or 'fast_newton'")
     solver = ca.rootfinder(f"{name}_newton", plugin, residual, {
         "linear_solver": linear_solver, "max_iter": int(max_iter), "abstol": abstol,
-        "abstolStep": 1e-12, "error_on_fail": False})
+        "abstolStep": 1e-12, "error_on_fail": False,
+        # a NaN in a runaway is reported by check_state in one line, not by CasADi's log
+        "show_eval_warnings": False})
 
     # Outer Function in MX: guess -> rootfinder -> outputs at the root.
     speed_in = ca.MX.sym("speed")

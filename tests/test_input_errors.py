@@ -218,6 +218,18 @@ def test_thermal_runaway_is_a_solver_failure_not_a_state(capsys):
     assert out == ""
 
 
+def test_a_newton_iteration_that_reaches_nan_is_one_line_not_a_casadi_log(tmp_path, capsys):
+    """A 1 um gap on the paper rotor: the Newton iterates leave the air law's domain (NaN);
+    the failure is one line (exit 3) and CasADi's evaluation warnings stay silent."""
+    text = Path(PAPER).read_text()
+    assert 'clearance = "0.5 mm"' in text
+    path = tmp_path / "tiny_gap.toml"
+    path.write_text(text.replace('clearance = "0.5 mm"', 'clearance = "1 um"', 1))
+    status, out, err = in_process(capsys, "steady", path)
+    one_line_error(status, err, 3, "non-finite temperatures", "runaway")
+    assert "CasADi" not in err and out == ""
+
+
 def test_codegen_of_a_rotor_unstable_from_the_start_says_why(tmp_path, capsys):
     """The paper rotor without support damping goes unstable at twice its first forward
     frequency (~12 800 rpm, test_stability): on a grid from 20 000 rpm it is unstable from the

@@ -52,29 +52,31 @@ def main(argv=None):
 
     args = build_parser().parse_args(argv)
     debug = args.debug
-    status = EXIT_OK
+    status, failure = EXIT_OK, None
     with collected_warnings() as log:
         try:
             with native_output_to() if not debug else contextlib.nullcontext():
                 args.run(args)
         except InputError as exc:
-            status = _fail(f"error: {exc}", EXIT_INPUT, debug)
+            status, failure = _fail(f"error: {exc}", EXIT_INPUT, debug)
         except InfeasibleDesign as exc:
-            status = _fail(f"infeasible: {exc}", EXIT_INFEASIBLE, debug)
+            status, failure = _fail(f"infeasible: {exc}", EXIT_INFEASIBLE, debug)
         except ConvergenceError as exc:
-            status = _fail(f"solver error: {exc}", EXIT_SOLVER, debug)
+            status, failure = _fail(f"solver error: {exc}", EXIT_SOLVER, debug)
         except RotorOptError as exc:
-            status = _fail(f"error: {exc}", EXIT_SOLVER, debug)
+            status, failure = _fail(f"error: {exc}", EXIT_SOLVER, debug)
         except KeyboardInterrupt:
-            status = _fail("interrupted", EXIT_INTERRUPTED, debug)
+            status, failure = _fail("interrupted", EXIT_INTERRUPTED, debug)
         except BrokenPipeError:  # the reader of stdout went away (| head): not an error
             _silence_stdout()
-            status = EXIT_OK
+            status, failure = EXIT_OK, None
         except Exception as exc:  # noqa: BLE001 - a defect: one line, the traceback on request
-            status = _fail(f"internal error: {type(exc).__name__}: {exc} (a defect of "
-                           "rotor_opt; rerun with --debug for the traceback)", EXIT_INTERNAL,
-                           debug)
-    log.report()
+            status, failure = _fail(f"internal error: {type(exc).__name__}: {exc} (a defect "
+                                    "of rotor_opt; rerun with --debug for the traceback)",
+                                    EXIT_INTERNAL, debug)
+    log.report()  # the warnings first, so that the last line of stderr is the failure
+    if failure:
+        print(failure, file=sys.stderr)
     return status
 
 
@@ -96,5 +98,4 @@ def _fail(message, status, debug):
 
         traceback.print_exc()
     line = " ".join(str(message).split())  # one line, whatever the exception carried
-    print(f"rotor-opt: {line}", file=sys.stderr)
-    return status
+    return status, f"rotor-opt: {line}"
