@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from rotor_opt.cli import main
+from cli_run import in_process
 
 ROOT = Path(__file__).resolve().parent.parent
 DISC = str(ROOT / "problems" / "disc_rotor.toml")
@@ -63,16 +63,6 @@ def one_line_error(status, stderr, expected_status, *phrases):
     last = stderr.strip().splitlines()[-1]
     for phrase in phrases:
         assert phrase in last, last
-
-
-def in_process(capsys, *args):
-    """main() in this process: (exit status, stdout, stderr); argparse's own errors exit."""
-    try:
-        status = main([str(a) for a in args])
-    except SystemExit as stop:
-        status = stop.code
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 # --- problem files ----------------------------------------------------------------------------

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import rotor_opt as ro
-from rotor_opt.cli import main
+from cli_run import in_process
 from rotor_opt.elements import disc_inertia
 from rotor_opt.errors import ProblemError
 from rotor_opt.io.ross_elements import ross_interpolant
@@ -337,15 +337,6 @@ def test_point_masses_at_shaft_nodes_and_unknown_elements(tmp_path):
     assert ("left out", "GearMesh 'g'") in kinds and ("left out", "PointMass 'nut'") in kinds
 
 
-def cli(capsys, *args):
-    try:
-        status = main([str(a) for a in args])
-    except SystemExit as stop:
-        status = stop.code
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
 @pytest.mark.parametrize("change, key, phrase", [
     (lambda d: d["ShaftElement_shaft 0"].update(L=-0.05), '"ShaftElement_shaft 0".L',
      "must be positive"),
@@ -370,7 +361,7 @@ def cli(capsys, *args):
 def test_a_file_that_cannot_be_read_is_one_line_naming_file_and_key(tmp_path, capsys, change,
                                                                      key, phrase):
     path = edited(tmp_path, "features", change)
-    status, _, err = cli(capsys, "import-ross", path, "--out", tmp_path / "p.toml")
+    status, _, err = in_process(capsys, "import-ross", path, "--out", tmp_path / "p.toml")
     assert status == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert f"{path}: {key}: " in err and phrase in err, err
     assert not (tmp_path / "p.toml").exists()
@@ -382,7 +373,7 @@ def test_a_file_that_cannot_be_read_is_one_line_naming_file_and_key(tmp_path, ca
 def test_not_a_ross_file(tmp_path, capsys, content, phrase):
     path = tmp_path / "rotor.toml"
     path.write_bytes(content)
-    status, _, err = cli(capsys, "import-ross", path, "--out", tmp_path / "p.toml")
+    status, _, err = in_process(capsys, "import-ross", path, "--out", tmp_path / "p.toml")
     assert status == 2 and phrase in err and len(err.strip().splitlines()) == 1
 
 
@@ -391,7 +382,7 @@ def test_import_ross_command(tmp_path, capsys):
     written file, which rotor-opt then runs; an existing --out is not replaced without
     --overwrite; --json prints only JSON."""
     out = tmp_path / "problem.toml"
-    status, stdout, err = cli(capsys, "import-ross", DATA / "ross" / "not_carried.toml",
+    status, stdout, err = in_process(capsys, "import-ross", DATA / "ross" / "not_carried.toml",
                               "--out", out)
     assert status == 0 and "not carried: 9, notes: 1" in stdout
     lines = [line for line in err.splitlines() if line.startswith("rotor-opt: import-ross: ")]
@@ -399,10 +390,10 @@ def test_import_ross_command(tmp_path, capsys):
     text = out.read_text()
     assert text.startswith("# Imported by rotor-opt import-ross from not_carried.toml")
     assert "# - approximated: ShaftElement 'shaft 2': tapered" in text
-    assert cli(capsys, "modes", out, "--speed", "1000")[0] == 0
-    status, _, err = cli(capsys, "import-ross", DATA / "ross" / "features.toml", "--out", out)
+    assert in_process(capsys, "modes", out, "--speed", "1000")[0] == 0
+    status, _, err = in_process(capsys, "import-ross", DATA / "ross" / "features.toml", "--out", out)
     assert status == 2 and "--overwrite" in err and out.read_text() == text
-    status, stdout, _ = cli(capsys, "import-ross", DATA / "ross" / "features.toml", "--out",
+    status, stdout, _ = in_process(capsys, "import-ross", DATA / "ross" / "features.toml", "--out",
                             out, "--overwrite", "--json")
     summary = json.loads(stdout)
     assert status == 0 and summary["counts"]["housings"] == 1 and summary["out"] == str(out)
