@@ -74,6 +74,24 @@ def api_unbalance(rotor_mass, max_continuous_rpm):
     return API_UNBALANCE * rotor_mass / max_continuous_rpm * 1e-6
 
 
+def antinode_placement(shape, amount, second_antinode=0.3):
+    """Where API 684 puts the unbalance to excite one mode: at the mode's antinode, or, where
+    the shape has a second antinode of opposite phase (a conical or second bending mode), half
+    at each, 180 deg apart, which a single unbalance at the first one would excite only partly
+    and one at mid-span (a node of such a mode) not at all. `shape`: the complex displacement
+    at the nodes; returns [(node, magnitude, phase [rad])] with the magnitudes summing to
+    `amount`. A second antinode counts when its displacement, projected on the first one's
+    phase, is below -second_antinode times the first's."""
+    shape = np.asarray(shape, complex)
+    first = int(np.argmax(np.abs(shape)))
+    reference = shape[first] / abs(shape[first])
+    along = (shape * np.conj(reference)).real  # the shape in the first antinode's phase
+    second = int(np.argmin(along))
+    if along[second] < -second_antinode * along[first]:
+        return [(first, 0.5 * amount, 0.0), (second, 0.5 * amount, math.pi)]
+    return [(first, amount, 0.0)]
+
+
 @dataclass(frozen=True)
 class CriticalSpeedCheck:
     """One critical speed against the operating range (API 684)."""
@@ -86,6 +104,7 @@ class CriticalSpeedCheck:
     separation_margin_percent: float
     side: str  # 'below', 'above' or 'inside' the operating range
     position_m: float | None  # the response position of the peak
+    unbalance_nodes: tuple = ()  # where the unbalance that excited it sat (antinode_placement)
 
     @property
     def passed(self):
@@ -99,14 +118,16 @@ class CriticalSpeedCheck:
                 "amplification_factor": self.amplification_factor,
                 "required_separation_margin_percent": self.required_separation_margin_percent,
                 "separation_margin_percent": self.separation_margin_percent,
-                "side": self.side, "passed": self.passed, "position_m": self.position_m}
+                "side": self.side, "passed": self.passed, "position_m": self.position_m,
+                "unbalance_nodes": list(self.unbalance_nodes)}
 
 
-def check_critical_speeds(campbell, response_at, positions, operating_range, whirls=None,
+def check_critical_speeds(campbell, response_for, positions, operating_range, whirls=None,
                           points=201, resolution=20):
     """CriticalSpeedCheck of the critical speeds of a Campbell diagram (those of `whirls`, all
-    if None): the amplification factor from the unbalance response `response_at(speeds)` (an
-    UnbalanceResult) at the position with the largest peak. The response is computed within
+    if None): the amplification factor from the unbalance response at the position with the
+    largest peak; `response_for(critical)` gives (response_at, unbalance nodes) for a
+    CriticalSpeed, response_at(speeds) an UnbalanceResult. The response is computed within
     +-25 % of the critical speed, then on grids narrowed around the peak until the half-power
     band holds at least `resolution` grid steps (an AF of 600 needs a band of N_c / 600)."""
     minimum, maximum = operating_range
@@ -116,6 +137,7 @@ def check_critical_speeds(campbell, response_at, positions, operating_range, whi
             continue
         low, high = 0.75 * c.speed_rad_s, 1.25 * c.speed_rad_s
         af = peak = position = None
+        response_at, unbalance_nodes = response_for(c)
         for _ in range(6):
             speeds = np.linspace(low, high, points)
             result = response_at(speeds)
@@ -136,5 +158,6 @@ def check_critical_speeds(campbell, response_at, positions, operating_range, whi
             speed_rad_s=c.speed_rad_s, branch=campbell.labels[c.branch], whirl=c.whirl,
             peak_rad_s=peak, amplification_factor=af,
             required_separation_margin_percent=required_separation_margin(af, below),
-            separation_margin_percent=margin, side=side, position_m=position))
+            separation_margin_percent=margin, side=side, position_m=position,
+            unbalance_nodes=tuple(unbalance_nodes)))
     return tuple(checks)

@@ -55,15 +55,27 @@ def rpm_axis(ax, axis="x"):
     (ax.xaxis if axis == "x" else ax.yaxis).set_major_formatter(formatter)
 
 
-def label_positions(values, span, gap=0.04):
-    """Vertical text offsets (points) that keep labels of nearby values apart: a value within
-    gap x span of the previous one moves one line further down."""
-    offsets, previous, level = [], None, 0
-    for value in values:
-        level = level + 1 if previous is not None and abs(value - previous) < gap * span else 0
-        offsets.append(-10 - 10 * level)
-        previous = value
-    return offsets
+def separate_labels(texts):
+    """Move annotations (offset points, in the order given) down, one text height at a time,
+    until none overlaps one placed before it: as drawn, with the figure's renderer, so that
+    labels of crossings at different frequencies cannot overprint either. Without a renderer
+    (a backend that has none before showing) the labels stay where they are."""
+    if not texts:
+        return
+    fig = texts[0].figure
+    try:
+        renderer = fig.canvas.get_renderer()
+    except AttributeError:
+        return
+    placed = []
+    for text in texts:
+        for _ in range(4 * len(texts)):
+            box = text.get_window_extent(renderer)
+            if not any(box.overlaps(other) for other in placed):
+                break
+            dx, dy = text.xyann
+            text.xyann = (dx, dy - 1.1 * box.height * 72.0 / fig.dpi)
+        placed.append(text.get_window_extent(renderer))
 
 
 def plot_campbell(result, ax=None, title=None, operating_range=None):
@@ -72,6 +84,7 @@ def plot_campbell(result, ax=None, title=None, operating_range=None):
     labels are stacked, not printed over each other; the legend sits beside the axes;
     `operating_range` (min, max rad/s) shaded."""
     plt = pyplot()
+    own_figure = ax is None
     fig = ax.figure if ax is not None else plt.figure(figsize=(8, 5))
     ax = ax or fig.add_subplot(111)
     speeds = rpm(result.speeds)
@@ -86,14 +99,13 @@ def plot_campbell(result, ax=None, title=None, operating_range=None):
                 label=f"{label} ({whirl})")
     ax.plot(speeds, result.speeds, "k:", label="1X")
     critical = sorted(result.critical_speeds, key=lambda c: c.speed_rad_s)
-    span = float(np.ptp(speeds)) or 1.0
-    # a label is ~12 % of the axis wide: closer crossings are stacked
-    for c, dy in zip(critical, label_positions([rpm(c.speed_rad_s) for c in critical], span,
-                                               gap=0.12)):
+    labels = []
+    for c in critical:
         x = rpm(c.speed_rad_s)
         ax.plot(x, c.speed_rad_s, "o", color="red", ms=5)
-        ax.annotate(f"{x:.0f} rpm ({result.labels[c.branch]})", (x, c.speed_rad_s),
-                    textcoords="offset points", xytext=(5, dy), fontsize=7)
+        labels.append(ax.annotate(f"{x:.0f} rpm ({result.labels[c.branch]})",
+                                  (x, c.speed_rad_s), textcoords="offset points",
+                                  xytext=(5, -10), fontsize=7))
     # the frequencies that can meet the 1X line and a margin above: up to twice the top
     # speed, or the lowest branch if that lies higher (a stiff rotor's first mode)
     finite = result.frequencies[np.isfinite(result.frequencies)]
@@ -106,7 +118,9 @@ def plot_campbell(result, ax=None, title=None, operating_range=None):
     ax.set_title(title or "Campbell diagram")
     style(ax, legend_outside=True)
     rpm_axis(ax)
-    fig.tight_layout()
+    if own_figure:
+        fig.tight_layout()
+    separate_labels(labels)  # after the layout: it fixes where the labels land
     return fig
 
 
@@ -338,7 +352,8 @@ def plot_rotor_drawing(problem, ax=None):
         top = max(top, r)
     for gap in problem.confinements:
         ax.axvspan(1e3 * gap.start, 1e3 * gap.end, color="C1", alpha=0.15,
-                   label=f"gap {gap.name}: clearance {1e3 * gap.clearance:.3g} mm")
+                   label=f"confined length{'' if gap.name == 'gap' else ' ' + gap.name}: "
+                         f"clearance {1e3 * gap.clearance:.3g} mm")
     size = 0.25 * top if top else 1.0
     for support in problem.supports:
         x = 1e3 * support.position
@@ -399,7 +414,8 @@ def plot_first_page(report):
     fig.text(0.08, 0.95, f"Rotordynamic report: {report.problem.name}", fontsize=16,
              weight="bold")
     low, high = data["operating_range_rpm"]
-    lines = [f"Operating range {low:.0f}-{high:.0f} rpm; rotor mass "
+    speeds = f"range {low:.0f}-{high:.0f}" if high > low else f"speed {high:.0f}"
+    lines = [f"Operating {speeds} rpm; rotor mass "
              f"{data['summary']['rotor_mass_kg']:.4g} kg; {data['summary']['dofs']} DOFs, "
              f"{data['summary']['coupling']} coupling.", "", "Critical speeds (API 684):"]
     for c in data["critical_speeds"]:
@@ -420,6 +436,9 @@ def plot_first_page(report):
                      f"({state['regime']})")
     lines.append(f"Validity warnings: {len(data['warnings'])} (listed in the report)")
     fig.text(0.08, 0.90, "\n".join(lines), fontsize=9, family="monospace", va="top")
-    ax = fig.add_axes([0.08, 0.30, 0.84, 0.32])
+    ax = fig.add_axes([0.08, 0.47, 0.84, 0.22])
     plot_rotor_drawing(report.problem, ax=ax)
+    ax = fig.add_axes([0.08, 0.06, 0.70, 0.32])
+    plot_campbell(report.campbell, ax=ax, title="Campbell diagram",
+                  operating_range=report.operating_range)
     return fig

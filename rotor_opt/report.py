@@ -141,7 +141,7 @@ def build_report(problem, coupling=None, fluid_forces=None, progress=None):
         from .design import UNBALANCE_WHIRLS
 
         checks = api684.check_critical_speeds(
-            diagram, lambda speeds: unbalance_response(model, speeds, scaled, nodes),
+            diagram, lambda critical: _mode_excitation(model, critical, amount, nodes),
             response.positions, operating, whirls=UNBALANCE_WHIRLS[model.form])
         step("stability")
         stability = stability_map(model, np.linspace(0.0, 2 * top, STABILITY_SPEEDS),
@@ -170,6 +170,26 @@ def build_report(problem, coupling=None, fluid_forces=None, progress=None):
                              "positions_m": [u.position for u in scaled]},
                   stability=stability, modes=modes, gap_speeds=gap_speeds,
                   gap_states=gap_states, warnings=messages)
+
+
+def _mode_excitation(model, critical, amount, nodes):
+    """(response_at, unbalance nodes) for one critical speed: API 684's amount at the antinode
+    placement of the mode that crosses 1X there (the mode of that whirl at that speed whose
+    frequency is nearest the speed), so that each mode's amplification factor comes from an
+    unbalance that excites it (docs/report.md)."""
+    from .modal import modal_analysis
+    from .response import unbalance_response
+    from .specs import Unbalance
+
+    speed = critical.speed_rad_s
+    modes = modal_analysis(model, speed).modes
+    modes = [m for m in modes if m.whirl == critical.whirl] or list(modes)
+    mode = min(modes, key=lambda m: abs(m.frequency_rad_s - speed))
+    placed = tuple(Unbalance(node=node, position=float(model.node_positions[node]),
+                             magnitude=magnitude, phase=phase)
+                   for node, magnitude, phase in api684.antinode_placement(mode.shape, amount))
+    return (lambda speeds: unbalance_response(model, speeds, placed, nodes),
+            [u.node for u in placed])
 
 
 # ---------------------------------------------------------------------------------------------

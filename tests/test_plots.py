@@ -22,6 +22,34 @@ def disc_rotor():
     return ro.build_model(ro.load_problem(ro.shipped_problem("disc_rotor.toml")))
 
 
+def assert_labels_apart(fig, ax, count):
+    """The critical-speed labels as drawn (their boxes from the renderer) overlap nowhere."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [a.get_window_extent(renderer) for a in ax.texts if "rpm" in a.get_text()]
+    assert len(boxes) == count
+    for i, box in enumerate(boxes):
+        for other in boxes[:i]:
+            assert not box.overlaps(other), (box, other)
+
+
+def test_campbell_labels_do_not_overprint_where_crossings_differ_in_frequency():
+    """The motor rotor's crossings B2 (58 897 rpm, 6 170 rad/s) and F2 (66 248 rpm,
+    6 940 rad/s) are 8 % of the axis apart in speed and in frequency: labels placed by speed
+    alone overprinted there (the report's first page); on its own axes and on the page."""
+    model = ro.build_model(ro.load_problem(ro.shipped_problem("motor_rotor.toml")))
+    result = ro.campbell(model, ro.rad_s(np.linspace(0, 90000, 46)), n_modes=4)
+    assert len(result.critical_speeds) >= 4
+    fig = plots.plot_campbell(result)
+    assert_labels_apart(fig, fig.axes[0], len(result.critical_speeds))
+    import matplotlib.pyplot as plt
+
+    page = plt.figure(figsize=(8.27, 11.69))
+    ax = page.add_axes([0.08, 0.06, 0.70, 0.32])
+    plots.plot_campbell(result, ax=ax)
+    assert_labels_apart(page, ax, len(result.critical_speeds))
+
+
 def test_campbell_labels_match_the_table_and_do_not_overprint():
     """disc_rotor's close forward and backward crossings (~9731 and ~9962 rpm): their labels
     stand on different lines; the branches are named as in the table (F1, B1, ...); the legend
@@ -33,12 +61,7 @@ def test_campbell_labels_match_the_table_and_do_not_overprint():
     assert legend[:len(result.labels)] == [f"{label} ({whirl})" for label, whirl in
                                           zip(result.labels, result.whirl)]
     assert ax.get_legend().get_bbox_to_anchor().x0 > ax.get_window_extent().x1 - 1
-    annotations = [a for a in ax.texts if "rpm" in a.get_text()]
-    assert len(annotations) == len(result.critical_speeds)
-    xy = sorted((a.xy[0], a.xyann[1]) for a in annotations)
-    for (x0, y0), (x1, y1) in zip(xy, xy[1:]):
-        if x1 - x0 < 0.04 * 30000:  # close crossings: stacked
-            assert y1 != y0
+    assert_labels_apart(fig, ax, len(result.critical_speeds))
     formatter = ax.xaxis.get_major_formatter()
     assert formatter(10000, 0) == "10k" and formatter(150000, 0) == "150k"
 

@@ -8,7 +8,49 @@ import pytest
 
 import rotor_opt as ro
 from rotor_opt import api684
+from rotor_opt.report import build_report
 from rotor_opt.cli import main
+
+
+def test_antinode_placement_of_symmetric_and_conical_shapes():
+    """One antinode: all of the amount there; two of opposite phase (a conical mode): half at
+    each, 180 deg apart, whatever the common phase of the complex shape."""
+    z = np.linspace(-1.0, 1.0, 11)
+    bow = np.cos(0.5 * math.pi * z) * np.exp(0.7j)
+    assert api684.antinode_placement(bow, 2.0) == [(5, 2.0, 0.0)]
+    conical = z * np.exp(-1.2j)
+    placed = api684.antinode_placement(conical, 2.0)
+    assert sorted(node for node, _, _ in placed) == [0, 10]
+    assert [m for _, m, _ in placed] == [1.0, 1.0]
+    assert sorted(phase for _, _, phase in placed) == [0.0, pytest.approx(math.pi)]
+
+
+def test_amplification_factors_equal_the_modes_closed_form():
+    """Each critical speed's AF (half-power, on the response to an unbalance placed at the
+    mode's antinodes) against AF = (1 - s) / (2 zeta) of a lightly damped mode whose
+    frequency has slope s = dw_n/dW at its 1X crossing (docs/report.md). The closed form
+    neglects terms of order zeta (0.2-0.3 % here) and the half-power points are interpolated
+    linearly on a band of >= 20 grid steps (<= 0.3 %): 1 %. The motor rotor's conical mode
+    (F2) is excited only by the out-of-phase pair: an AF must be found for every crossing."""
+    from rotor_opt.modal import modal_analysis
+
+    problem = ro.load_problem(ro.shipped_problem("motor_rotor.toml"))
+    report = build_report(problem)
+    assert len(report.critical_speeds) >= 2
+    for check in report.critical_speeds:
+        speed = check.speed_rad_s
+
+        def mode_at(w):
+            modes = [m for m in modal_analysis(report.model, w).modes if m.whirl == check.whirl]
+            return min(modes, key=lambda m: abs(m.frequency_rad_s - speed))
+
+        h = 1e-4 * speed  # central difference of a smooth branch: error ~h^2, far below 1 %
+        slope = (mode_at(speed + h).frequency_rad_s
+                 - mode_at(speed - h).frequency_rad_s) / (2 * h)
+        zeta = mode_at(speed).damping_ratio
+        assert check.amplification_factor == pytest.approx((1 - slope) / (2 * zeta), rel=1e-2)
+    conical = report.critical_speeds[1]
+    assert len(conical.unbalance_nodes) == 2 and not conical.passed
 
 
 @pytest.mark.parametrize("af, below, expected", [
