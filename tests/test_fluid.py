@@ -8,7 +8,7 @@ import pytest
 
 import gap_reference
 import rotor_opt as ro
-from rotor_opt import air, friction
+from rotor_opt import air
 from rotor_opt.catalog import confined_rigid_rotor
 from rotor_opt.fluid import added_mass, annulus_coefficients
 

@@ -8,10 +8,9 @@ import pytest
 from scipy.special import ndtr, ndtri
 
 import rotor_opt as ro
-from rotor_opt.catalog import confined_rigid_rotor
 from rotor_opt.design import design_model, optimize
 from rotor_opt.design.robust import monte_carlo_check
-from rotor_opt.specs import DesignSpec, DesignVariable, RobustSpec, Tolerance
+from rotor_opt.specs import RobustSpec, Tolerance
 from rotor_opt.stability import stability_map
 
 K_1_PERCENT = float(-ndtri(0.01))  # mean - 2.326 sigma: the 1 % tail of a normal quantity

@@ -68,7 +68,7 @@ _GAP_DOC = {
 
 def dof_comment(manifest):
     """The layout header's description of the DOFs, for the model's form."""
-    n, h = manifest["n_nodes"], manifest["n_housings"]
+    n = manifest["n_nodes"]
     if manifest["form"] == "complex":
         lines = [" * Degrees of freedom (complex form: isotropic supports): node k has",
                  " * u_k = u_x + i u_y [m] at index 2k and psi_k = phi_y - i phi_x [rad] at 2k+1",
