@@ -72,7 +72,8 @@ def buffered(function, inputs):
         buffer.set_arg(i, memoryview(array))
     for i, array in enumerate(results):
         buffer.set_res(i, memoryview(array))
-    keep = (buffer, arrays, results)  # a collected buffer crashes the process (docs/casadi-facts.md)
+    # a collected buffer crashes the process (docs/casadi-facts.md)
+    keep = (buffer, arrays, results)
 
     def call():
         trigger()

@@ -122,7 +122,8 @@ class Target:
 
 @dataclass(frozen=True)
 class TargetResult:
-    """One target at the calibrated parameters: the target, the model's value, the tracked value and the MAC check."""
+    """One target at the calibrated parameters: the target, the model's value, the tracked
+    value and the MAC check."""
     name: str
     target: float  # rad/s
     model: float  # rad/s: the rule-selected mode of a full numeric eigen solve at the solution

@@ -245,10 +245,15 @@ def markdown_report(effects, maps, problem, fluid_forces):
               f"{100 * math.sqrt(np.mean(np.square(dry))):.2f} %",
               "- with fluid, default model: |model wet/dry - paper wet/dry| for the rigid-body "
               "entries: " + ", ".join(
-                  f"{r.case} {abs(r.model_rad_s / r.dry_model_rad_s - r.paper_rad_s / r.dry_paper_rad_s):.3f}"
+                  f"{r.case} {_ratio_difference(r):.3f}"
                   for r in rows if r.fluid and r.mode == "rigid"),
               "", "![Figure 6](figure6.png)", "", "![Figure 7](figure7.png)", ""]
     return "\n".join(lines)
+
+
+def _ratio_difference(row):
+    """|model wet/dry - paper wet/dry| of a table row: the fluid's relative effect, compared."""
+    return abs(row.model_rad_s / row.dry_model_rad_s - row.paper_rad_s / row.dry_paper_rad_s)
 
 
 def _onset_text(case):

@@ -49,7 +49,8 @@ def test_timoshenko_simply_supported_first_four_within_0p1_percent():
 
 
 def exact_rayleigh_simply_supported(n, length, diameter):
-    """Rayleigh beam (bending with rotary inertia, no shear): w^2 = E I a^4 / (rho A + rho I a^2)."""
+    """Rayleigh beam (bending with rotary inertia, no shear):
+    w^2 = E I a^4 / (rho A + rho I a^2)."""
     area, inertia = section_properties(diameter, 0.0)
     a = n * math.pi / length
     return math.sqrt(E * inertia * a ** 4 / (RHO * area + RHO * inertia * a ** 2))

@@ -393,13 +393,15 @@ class ElementReader:
     def classify(self, key, value):
         """'shaft', 'disc', 'bearing', 'point_mass', or None (left out and listed)."""
         if not isinstance(value, dict):
-            raise ProblemError(self.source, element_table({}, "", key).key, "expected the table of a ROSS element, got "
+            raise ProblemError(self.source, element_table({}, "", key).key,
+                               "expected the table of a ROSS element, got "
                                f"{type(value).__name__}")
         cls = str(key).split("_", 1)[0]
         if cls == "ShaftElement":
             return "shaft"
         if "L" in value:
-            raise ProblemError(self.source, element_table({}, "", key).key, f"a {cls} is a link of the shaft line with no "
+            raise ProblemError(self.source, element_table({}, "", key).key,
+                               f"a {cls} is a link of the shaft line with no "
                                "rotor_opt counterpart, and leaving it out would cut the shaft: "
                                "this rotor cannot be imported")
         if cls == "PointMass":
