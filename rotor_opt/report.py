@@ -232,7 +232,8 @@ def markdown(report, images):
     d = report.as_dict()
     low, high = d["operating_range_rpm"]
     lines = [f"# Rotordynamic report: {report.problem.name}", "",
-             f"Problem `{report.problem.source}`; operating range {low:.0f}-{high:.0f} rpm; "
+             f"Problem `{report.problem.source}`; operating "
+             f"{f'range {low:.0f}-{high:.0f}' if high > low else f'speed {high:.0f}'} rpm; "
              f"{d['summary']['dofs']} DOFs ({d['summary']['form']} form, "
              f"{d['summary']['coupling']} coupling); rotor mass "
              f"{d['summary']['rotor_mass_kg']:.4g} kg.", "",
@@ -265,6 +266,12 @@ def markdown(report, images):
                      f"{'pass' if c['passed'] else 'FAIL'} |")
     if not d["critical_speeds"]:
         lines.append("| none up to 1.5 x the maximum continuous speed | | | | | | | |")
+    else:
+        lines += ["", "Each AF from the response to API's unbalance placed to excite that mode "
+                  "(at its antinode, or half at each of two antinodes of opposite phase: "
+                  + "; ".join(f"{c['branch']} at z = " + ", ".join(
+                      f"{1e3 * report.model.node_positions[n]:.0f}" for n in c["unbalance_nodes"])
+                      + " mm" for c in d["critical_speeds"]) + ")."]
     lines += ["", _image(images, "campbell"), "", "## Stability", ""]
     lines.append(f"Onset of instability: {d['onset']['speed_rpm']:.0f} rpm "
                  f"({d['onset']['whirl']} whirl at {d['onset']['frequency_rad_s']:.1f} rad/s)."
