@@ -68,9 +68,12 @@ def summary_of(problem, model):
     sections = [{"name": s.name, "length_m": s.length, "outer_diameter_m": s.outer_diameter,
                  "inner_diameter_m": s.inner_diameter, "material": s.material,
                  "elements": s.elements} for s in problem.sections]
-    discs = [{"name": d.name, "position_m": d.position, "mass_kg": d.mass,
-              "polar_inertia_kg_m2": d.polar_inertia,
-              "diametral_inertia_kg_m2": d.diametral_inertia} for d in problem.discs]
+    discs = []
+    for d in problem.discs:
+        mass, polar, diametral = _disc_properties(problem, d)
+        discs.append({"name": d.name, "position_m": d.position, "mass_kg": mass,
+                      "polar_inertia_kg_m2": polar, "diametral_inertia_kg_m2": diametral,
+                      "from_geometry": d.from_geometry})
     supports = []
     for s in problem.supports:
         entry = {"name": s.name, "position_m": s.position, "general": s.general}
@@ -97,7 +100,14 @@ def rotor_mass(problem):
     shaft = sum(problem.materials[s.material].density * math.pi / 4
                 * (s.outer_diameter ** 2 - s.inner_diameter ** 2) * s.length
                 for s in problem.sections)
-    return float(shaft + sum(d.mass for d in problem.discs))
+    return float(shaft + sum(_disc_properties(problem, d)[0] for d in problem.discs))
+
+
+def _disc_properties(problem, disc):
+    from .elements import disc_properties
+
+    density = problem.materials[disc.material].density if disc.from_geometry else None
+    return tuple(float(v) for v in disc_properties(disc, density))
 
 
 def build_report(problem, coupling=None, fluid_forces=None, progress=None):

@@ -25,6 +25,22 @@ def test_antinode_placement_of_symmetric_and_conical_shapes():
     assert sorted(phase for _, _, phase in placed) == [0.0, pytest.approx(math.pi)]
 
 
+def test_rotor_mass_equals_the_rigid_translation_of_the_mass_matrix():
+    """W of API 684's unbalance: shaft sections plus discs (disc_rotor's disc from its geometry
+    and material) against u^T M u of the dry structure for a unit rigid translation (the
+    consistent shaft mass and the discs; disc_rotor's supports carry no mass): round-off."""
+    from rotor_opt.report import rotor_mass
+
+    problem = ro.load_problem(ro.shipped_problem("disc_rotor.toml"))
+    assert all(d.from_geometry for d in problem.discs) and problem.discs
+    model = ro.build_model(problem)
+    mass_matrix = np.asarray(model.structure_matrices().M)
+    translation = np.zeros(mass_matrix.shape[0])
+    translation[0:2 * model.n_nodes:2] = 1.0  # u at 2k, psi at 2k + 1 (complex form)
+    assert rotor_mass(problem) == pytest.approx(translation @ mass_matrix.real @ translation,
+                                                rel=1e-12)
+
+
 def test_amplification_factors_equal_the_modes_closed_form():
     """Each critical speed's AF (half-power, on the response to an unbalance placed at the
     mode's antinodes) against AF = (1 - s) / (2 zeta) of a lightly damped mode whose

@@ -31,9 +31,14 @@ def run(args):
         return
     data = report.as_dict()
     failed = [c for c in data["critical_speeds"] if not c["passed"]]
-    print(f"{problem.name}: {len(data['critical_speeds'])} critical speeds "
-          f"({len(failed)} below their required margin), "
+    print(f"{problem.name}: {counted(len(data['critical_speeds']), 'critical speed')} "
+          f"({len(failed)} below the required margin), "
           + (f"onset {data['onset']['speed_rpm']:.0f} rpm" if data["onset"]
              else f"stable up to {data['stable_up_to_rpm']:.0f} rpm")
-          + f", {len(data['warnings'])} validity warnings")
+          + f", {counted(len(data['warnings']), 'validity warning')}")
     print(f"written: {out / 'report.html'}, {out / 'report.md'}, {out / 'report.json'}")
+
+
+def counted(number, noun):
+    """'1 critical speed', '2 critical speeds'."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"

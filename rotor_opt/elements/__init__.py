@@ -20,7 +20,7 @@ a new element kind is a class here and one line there (docs/architecture.md).
 """
 from ..specs import element_sections
 from .confined import ConfinedFluidElement, confined_element_matrices
-from .disc import DiscElement, disc_inertia, disc_matrices
+from .disc import DiscElement, disc_inertia, disc_matrices, disc_properties
 from .shaft import ShaftElement, shaft_element_matrices, shear_coefficient
 from .support import HousingElement, SupportElement, isotropic, support_matrices
 
@@ -44,6 +44,6 @@ def structural_elements(problem, layout):
 
 __all__ = ["ConfinedFluidElement", "DiscElement", "HousingElement", "ShaftElement",
            "SupportElement", "isotropic",
-           "confined_element_matrices", "disc_inertia", "disc_matrices",
+           "confined_element_matrices", "disc_inertia", "disc_matrices", "disc_properties",
            "shaft_element_matrices", "shear_coefficient", "structural_elements",
            "support_matrices"]

@@ -18,6 +18,14 @@ def disc_inertia(outer_diameter, inner_diameter, thickness, density):
     return mass, polar, diametral
 
 
+def disc_properties(disc, density=None):
+    """(mass, polar, diametral inertia) of a specs.Disc: given, or from its geometry and the
+    density [kg/m^3] of its material (required then)."""
+    if disc.from_geometry:
+        return disc_inertia(disc.outer_diameter, disc.inner_diameter, disc.thickness, density)
+    return disc.mass, disc.polar_inertia, disc.diametral_inertia
+
+
 def disc_matrices(mass, polar_inertia, diametral_inertia, gyroscopic=True):
     """Local 2x2 M and G on the node's DOFs [u, psi]."""
     M = ca.diag(ca.vertcat(mass, diametral_inertia))
@@ -42,10 +50,6 @@ class DiscElement:
     def matrices(self, components, speed=None):
         """M and G of the disc."""
         disc = components[self.disc]
-        if disc.from_geometry:
-            mass, polar, diametral = disc_inertia(disc.outer_diameter, disc.inner_diameter,
-                                                  disc.thickness,
-                                                  components[disc.material].density)
-        else:
-            mass, polar, diametral = disc.mass, disc.polar_inertia, disc.diametral_inertia
+        density = components[disc.material].density if disc.from_geometry else None
+        mass, polar, diametral = disc_properties(disc, density)
         return disc_matrices(mass, polar, diametral, gyroscopic=components["rotor"].gyroscopic)
