@@ -109,7 +109,7 @@ class CriticalSpeedCheck:
     @property
     def passed(self):
         """Whether the actual margin meets the required one."""
-        return self.separation_margin_percent >= self.required_separation_margin_percent
+        return bool(self.separation_margin_percent >= self.required_separation_margin_percent)
 
     def as_dict(self):
         """Plain data for JSON."""

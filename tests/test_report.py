@@ -170,3 +170,17 @@ def test_report_of_the_paper_rotor_lists_its_failures(tmp_path):
     assert data["onset"]["speed_rpm"] < 15000
     assert any(not c["passed"] for c in data["critical_speeds"])
     assert all(c["whirl"] == "forward" for c in data["critical_speeds"])  # unbalance-excited
+
+
+@pytest.mark.parametrize("name", ["disc_rotor.toml", "friswell_5_9_5.toml",
+                                  "micro_turbine.toml"])
+def test_report_of_every_kind_of_shipped_rotor(name):
+    """Discs from geometry (disc_rotor), a textbook rotor, a general rotor (micro_turbine):
+    the report builds, its JSON is plain data, and each verdict follows from its margins."""
+    report = build_report(ro.load_problem(ro.shipped_problem(name)))
+    data = json.loads(json.dumps(report.as_dict()))
+    assert data["summary"]["rotor_mass_kg"] > 0
+    for check in data["critical_speeds"]:
+        assert check["passed"] == (check["separation_margin_percent"]
+                                   >= check["required_separation_margin_percent"])
+        assert check["unbalance_nodes"]
