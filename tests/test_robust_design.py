@@ -172,3 +172,23 @@ def test_robust_optimum_against_a_monte_carlo_of_1000_samples(paper_optimum, das
     temperature = result.robust["gap_temperature"]
     assert report["gap_temperature"]["sample_std"] == pytest.approx(temperature["sigma"],
                                                                     rel=3 * 0.022)
+
+
+def test_the_shipped_robust_problem_is_the_paper_rotor_with_these_tolerances():
+    """problems/paper_rotor_robust.toml: the paper rotor's file plus [design.robust]; it must
+    not drift from paper_rotor.toml (same rotor, analysis, gap, thermal network and design),
+    and its tolerances are the ones the tests above verify (k of the 1 % tail)."""
+    nominal = ro.load_problem(ro.shipped_problem("paper_rotor.toml"))
+    shipped = ro.load_problem(ro.shipped_problem("paper_rotor_robust.toml"))
+    for field in ("materials", "sections", "discs", "supports", "housings", "rotor",
+                  "unbalances", "analysis", "confinements", "thermal"):
+        assert getattr(shipped, field) == getattr(nominal, field), field
+    design = shipped.extra["design"]
+    assert dataclasses.replace(design, robust=None) == nominal.extra["design"]
+    _, expected = paper_robust(samples=200)
+    assert {(t.name, t.targets, t.distribution) for t in design.robust.tolerances} == {
+        (t.name, t.targets, t.distribution) for t in expected.robust.tolerances}
+    for ours, theirs in zip(sorted(design.robust.tolerances, key=lambda t: t.name),
+                            sorted(expected.robust.tolerances, key=lambda t: t.name)):
+        assert ours.std == pytest.approx(theirs.std, rel=1e-12)  # unit conversion by pint
+    assert design.robust.k == pytest.approx(K_1_PERCENT, rel=1e-12)

@@ -153,7 +153,8 @@ def _print_robust(robust):
     """The robust quantities: nominal, first-order sigma, the robust value, the sample check."""
     from ..units import rpm
 
-    print("robust quantities at the optimum (first order in the tolerances):")
+    print("robust quantities at the optimum (eigen quantities to first order in the "
+          "tolerances, gap quantities to second order):")
     for name, value in robust.items():
         if name == "sample_check":
             continue
