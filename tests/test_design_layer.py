@@ -143,3 +143,17 @@ def test_front_of_ten_points_ends_at_the_single_objective_optima():
     assert onset[0] == pytest.approx(best_onset.objective, rel=1e-6)
     assert temperature[-1] == pytest.approx(coolest.objective, rel=1e-5)
     assert all(pt["verified"] for pt in points)
+    assert front.conflicting
+
+
+def test_front_of_objectives_that_do_not_conflict_is_one_design():
+    """The motor rotor's power loss depends on the clearance alone and is least at the largest
+    clearance, where the stable range is largest too: the onset-speed optimum is also the
+    loss optimum (to IPOPT's tolerance), so the front is that one design, said so, not ten
+    copies of it."""
+    front = trade_off_front(motor(), ("onset_speed", "power_loss"), 10)
+    assert not front.conflicting and len(front.points) == 1
+    point = front.points[0]
+    assert point["values"]["power_loss"] == pytest.approx(
+        front.optimum_b["values"]["power_loss"], rel=1e-6)
+    assert "clearance upper bound" in point["active_constraints"]

@@ -124,6 +124,7 @@ def run(args):
 def _run_front(problem, spec, args):
     """`--front A,B`: the trade-off front, as a table, JSON (`front`) and a plot."""
     from ..design import trade_off_front
+    from ..design.front import END_RELAXATION
 
     common.progress(args, f"a front of {args.points} points")
     front = trade_off_front(problem, args.front, args.points, spec, coupling=args.coupling,
@@ -147,6 +148,10 @@ def _run_front(problem, spec, args):
         print(f"{k:>3} {point['values'][a]:16.6g} {point['values'][b]:16.6g} {values}  "
               + (", ".join(point["active_constraints"]) or "none")
               + ("" if point["verified"] else "  (unverified)"))
+    if not front.conflicting:
+        print(f"no trade-off: the design that optimises {a} is also optimal in {b} (its {b} "
+              f"equals {b}'s own optimum {front.optimum_b['values'][b]:.6g} to "
+              f"{END_RELAXATION:g}); the front is that one design")
 
 
 def _print_robust(robust):

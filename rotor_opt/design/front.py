@@ -42,11 +42,13 @@ class FrontResult:
     points: tuple  # dicts: values {A, B}, limit, variables, active_constraints, verified
     optimum_a: dict
     optimum_b: dict
+    # False where A's optimum is also optimal in B (to END_RELAXATION): no trade-off, one point
+    conflicting: bool = True
 
     def as_dict(self):
         """Plain data for JSON (`front`: one entry per point)."""
         return {"quantities": list(self.quantities), "units": list(self.units),
-                "front": list(self.points), "optimum": {self.quantities[0]: self.optimum_a,
+                "conflicting": self.conflicting, "front": list(self.points), "optimum": {self.quantities[0]: self.optimum_a,
                                                         self.quantities[1]: self.optimum_b}}
 
     def plot(self, **options):
@@ -92,7 +94,11 @@ def trade_off_front(problem, quantities=("onset_speed", "power_loss"), points=10
     best_b = optimize(problem, spec_b, **kwargs)
     b_at_a, b_best = quantity_value(best_a, b, spec_a), quantity_value(best_b, b, spec_b)
     end = b_best * (1 - sense_b * END_RELAXATION)
-    limits = np.linspace(b_at_a, end, points)
+    # B at A's optimum as good as B's own optimum (within the relaxation): the objectives do
+    # not conflict (e.g. the loss depends on the clearance alone, and the stable range is
+    # largest at the largest clearance too); the front is that one design.
+    conflicting = sense_b * (b_best - b_at_a) > END_RELAXATION * abs(b_best)
+    limits = np.linspace(b_at_a, end, points) if conflicting else [b_at_a]
     front, initial = [], list(best_a.variables.values())
     for k, limit in enumerate(limits):
         if k == 0:
@@ -118,4 +124,4 @@ def trade_off_front(problem, quantities=("onset_speed", "power_loss"), points=10
     optimum_b = {"values": {b: b_best, a: None if last is None else last["values"][a]},
                  "variables": best_b.variables}
     return FrontResult(quantities=(a, b), units=(unit_a, unit_b), points=tuple(front),
-                       optimum_a=optimum_a, optimum_b=optimum_b)
+                       optimum_a=optimum_a, optimum_b=optimum_b, conflicting=conflicting)
