@@ -48,8 +48,9 @@ class FrontResult:
     def as_dict(self):
         """Plain data for JSON (`front`: one entry per point)."""
         return {"quantities": list(self.quantities), "units": list(self.units),
-                "conflicting": self.conflicting, "front": list(self.points), "optimum": {self.quantities[0]: self.optimum_a,
-                                                        self.quantities[1]: self.optimum_b}}
+                "conflicting": self.conflicting, "front": list(self.points),
+                "optimum": {self.quantities[0]: self.optimum_a,
+                            self.quantities[1]: self.optimum_b}}
 
     def plot(self, **options):
         """The front with its active limits marked (rotor_opt.plots.plot_front)."""
