@@ -28,7 +28,7 @@ def main(files=("problems/motor_rotor.toml", "problems/paper_rotor.toml")):
         t = result.timings
         print(f"{path.name:28} {len(result.variables):4d} {result.iterations:5d} "
               f"{t['initial_analysis']:8.3f} {t['build']:8.3f} {t['ipopt']:8.3f} "
-              f"{t['checks']:8.3f} {sum(t.values()):8.3f} {result.objective:14.6g}")
+              f"{t['checks']:8.3f} {t['total']:8.3f} {result.objective:14.6g}")
 
 
 if __name__ == "__main__":
