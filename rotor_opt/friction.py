@@ -141,22 +141,37 @@ def wall_law_factors(reynolds, gap_ratio):
     kappa = 1 (kappa_z = 1/2) is the frozen-friction baseline (f held at its base value).
     Floats or CasADi scalars.
     """
-    effective_reynolds = ca.sqrt(reynolds * reynolds + REYNOLDS_FLOOR**2)
-    log_reynolds = ca.log(effective_reynolds)
-    to_transitional = smooth_step(log_reynolds, _LN_LAMINAR_END, _LN_TRANSITIONAL)
+    to_transitional = laminar_blend(reynolds)
+    exponent = turbulent_branch(reynolds, gap_ratio)[1]
+    kappa = 1.5 + to_transitional * (1.0 + exponent / 2 - 1.5)
+    kappa_z = 1.5 - to_transitional
+    return kappa, kappa_z
+
+
+def laminar_blend(reynolds):
+    """s1: the weight of eq. (8) against the laminar law in `friction_coefficient` (0 for
+    Re <= 250, 1 for Re >= 500, the C2 quintic step in ln Re between)."""
+    log_reynolds = ca.log(ca.sqrt(reynolds * reynolds + REYNOLDS_FLOOR**2))
+    return smooth_step(log_reynolds, _LN_LAMINAR_END, _LN_TRANSITIONAL)
+
+
+def turbulent_branch(reynolds, gap_ratio):
+    """(f_t, m_t): the wall-layer branch of the friction law, eqs. (8) and (9) joined by their
+    smooth step (no laminar part), and its exact slope m_t = d ln f_t / d ln Re (the Hirs
+    exponent of the wall law, docs/fluid-forces-derivation.md sec. 10). Floats or CasADi."""
+    log_reynolds = ca.log(ca.sqrt(reynolds * reynolds + REYNOLDS_FLOOR**2))
     to_turbulent = smooth_step(log_reynolds, _LN_TURBULENT_LOW, _LN_TURBULENT_HIGH)
+    log_transitional = _log_transitional(log_reynolds, gap_ratio)
+    log_turbulent = _log_turbulent(log_reynolds, gap_ratio)
     # d(step)/d(ln Re) of the quintic step, 30 t^2 (1 - t)^2 / width (0 outside the window)
     width = _LN_TURBULENT_HIGH - _LN_TURBULENT_LOW
     t = ca.fmin(ca.fmax((log_reynolds - _LN_TURBULENT_LOW) / width, 0.0), 1.0)
     slope = 30.0 * t * t * (1.0 - t) * (1.0 - t) / width
-    # m_t = d ln f_t / d ln Re of ln f_t = ln f8 + s2 (ln f9 - ln f8); d ln Re_eff / d ln Re
-    # = Re^2 / (Re^2 + floor^2) is 1 to 1e-12 wherever the turbulent branch is used.
-    exponent = (-0.5 + 0.3 * to_turbulent
-                + slope * (_log_turbulent(log_reynolds, gap_ratio)
-                           - _log_transitional(log_reynolds, gap_ratio)))
-    kappa = 1.5 + to_transitional * (1.0 + exponent / 2 - 1.5)
-    kappa_z = 1.5 - to_transitional
-    return kappa, kappa_z
+    # m_t of ln f_t = ln f8 + s2 (ln f9 - ln f8); d ln Re_eff / d ln Re = Re^2 / (Re^2 +
+    # floor^2) is 1 to 1e-12 wherever the turbulent branch is used.
+    exponent = -0.5 + 0.3 * to_turbulent + slope * (log_turbulent - log_transitional)
+    value = ca.exp(log_transitional + to_turbulent * (log_turbulent - log_transitional))
+    return value, exponent
 
 
 def friction_coefficient_piecewise(reynolds, gap_ratio):

@@ -1,0 +1,192 @@
+"""The eccentric gap (docs/fluid-forces-derivation.md sec. 12): rotor_opt.eccentric against the
+concentric model (eps -> 0), an independent finite-difference solution of the nonlinear
+bulk-flow equations (tests/eccentric_reference.py), the long full-film squeeze-film damper and
+Sommerfeld bearing closed forms, its own static force, and quadrature convergence."""
+import math
+
+import numpy as np
+import pytest
+
+import eccentric_reference
+from rotor_opt import air, friction
+from rotor_opt.eccentric import (concentric_matrices, eccentric_coefficients, end_relieved,
+                                 rotated)
+from rotor_opt.fluid import annulus_coefficients
+
+RADIUS, CLEARANCE = 0.020, 0.5e-3
+PAPER_SPEED = 100000 * 2 * math.pi / 60
+
+
+def gap_state(temperature, speed=None, reynolds=None):
+    """(density, viscosity, speed, friction, reynolds) of air at `temperature`, at `speed` or
+    at the speed of a given Couette Reynolds number."""
+    rho, mu = air.density(temperature, 101325.0), air.viscosity(temperature)
+    if speed is None:
+        speed = reynolds * mu / (rho * RADIUS * CLEARANCE)
+    re = rho * speed * RADIUS * CLEARANCE / mu
+    return rho, mu, speed, float(friction.friction_coefficient(re, CLEARANCE / RADIUS)), re
+
+
+STATES = {"turbulent (paper, 100 krpm, 440 K)": gap_state(440.0, PAPER_SPEED),
+          "laminar, Re = 100": gap_state(293.15, reynolds=100.0),
+          "laminar-eq. 8 blend, Re = 375": gap_state(293.15, reynolds=375.0),
+          "eq. 8/9 join, Re = 1e4": gap_state(293.15, reynolds=1e4),
+          "at rest": gap_state(293.15, speed=0.0)}
+
+
+def coefficients(eps, state, **options):
+    rho, mu, speed, f, re = state
+    out = eccentric_coefficients(eps, RADIUS, CLEARANCE, rho, mu, speed, f, re, **options)
+    result = {k: np.array(v, dtype=float) for k, v in out.items()}
+    result["F0"] = result["F0"].ravel()
+    return result
+
+
+def relative(a, b):
+    return np.abs(a - b).max() / np.abs(b).max()
+
+
+@pytest.mark.parametrize("name", list(STATES))
+def test_zero_eccentricity_is_the_concentric_model(name):
+    """eps = 0 (and 1e-9) against the concentric coefficients of rotor_opt.fluid with the
+    wall-law factor kappa of the regime: the same equations, so equal to round-off (1e-10; the
+    quadrature is exact for the constant film, the Newton start is the exact flow rate)."""
+    rho, mu, speed, f, re = STATES[name]
+    kappa, _ = friction.wall_law_factors(re, CLEARANCE / RADIUS)
+    per_length = annulus_coefficients(RADIUS, CLEARANCE, rho, f, speed, kappa=float(kappa),
+                                      viscosity=mu)
+    reference = {k: np.array(v, dtype=float)
+                 for k, v in concentric_matrices(per_length, speed).items()}
+    for eps in (0.0, 1e-9):
+        result = coefficients(eps, STATES[name])
+        for key in ("M", "C"):
+            assert relative(result[key], reference[key]) < 1e-10, key
+        if speed > 0:
+            assert relative(result["K"], reference["K"]) < 1e-10
+        else:  # at rest there is no swirl: no stiffness at all
+            assert np.abs(result["K"]).max() == 0.0
+        # the static force is the concentric stiffness times the offset, -K (e, 0)
+        assert np.abs(result["F0"] + reference["K"][:, 0] * eps * CLEARANCE).max() <= \
+            1e-10 * np.abs(reference["K"]).max() * CLEARANCE
+
+
+@pytest.mark.parametrize("name, eps", [("turbulent (paper, 100 krpm, 440 K)", 0.3),
+                                       ("laminar, Re = 100", 0.5)])
+def test_coefficients_against_finite_differences_of_the_nonlinear_bulk_flow(name, eps):
+    """Static force and K, C, M against the nonlinear equations solved on a 4th-order staggered
+    grid (Richardson 64/128) and linearised by central differences in the displacement, the
+    velocity and the acceleration of the film. Tolerance: 10 times the Richardson spread (the
+    grid's truncation estimate) plus 1e-8 for the central differences' rounding (step 1e-6 of
+    the scales: eps_mach / 1e-6 = 2e-10, amplified by the Jacobian's conditioning)."""
+    rho, mu, speed, f, re = STATES[name]
+    shear = eccentric_reference.Shear(RADIUS, CLEARANCE, rho, mu, speed, f, re)
+    F0, K, C, M, spread = eccentric_reference.richardson(RADIUS, CLEARANCE, rho, speed, shear,
+                                                          eps)
+    result = coefficients(eps, STATES[name])
+    tolerance = 10 * spread + 1e-8
+    for key, reference in (("F0", F0), ("K", K), ("C", C), ("M", M)):
+        assert relative(result[key], reference) < tolerance, key
+
+
+@pytest.mark.parametrize("eps", [0.1, 0.3, 0.5])
+def test_stiffness_is_minus_the_gradient_of_the_static_force(eps):
+    """K = -dF0/d(x, y): central differences of the static force in the displacement (step
+    1e-5 delta; truncation ~ step^2 F0''' / 6 ~ 1e-10 relative, rounding 1e-16 / 1e-5 times
+    the condition: tolerance 1e-8). 512 nodes: F0 and K are different quadratures, and at
+    eps = 0.5 the default 32 nodes leave 4e-5, 128 nodes 1e-7 (test_quadrature_converges)."""
+    state = STATES["turbulent (paper, 100 krpm, 440 K)"]
+    K = coefficients(eps, state, nodes=512)["K"]
+    step = 1e-5 * CLEARANCE
+
+    def force(x, y):
+        e, angle = math.hypot(x, y) / CLEARANCE, math.atan2(y, x)
+        base = eccentric_coefficients(e, RADIUS, CLEARANCE, *state, nodes=512)
+        return np.array(rotated(base, angle)["F0"], dtype=float).ravel()
+    x0 = eps * CLEARANCE
+    gradient = np.column_stack([(force(x0 + step, 0) - force(x0 - step, 0)) / (2 * step),
+                                (force(x0, step) - force(x0, -step)) / (2 * step)])
+    assert relative(-gradient, K) < 1e-8
+
+
+def sommerfeld(eps, mu, speed):
+    """Long full-film (2 pi) journal bearing / squeeze-film damper, Reynolds equation without
+    fluid inertia (Sommerfeld 1904; the long squeeze-film damper's coefficients, e.g. Vance
+    1988 ch. 6, San Andres' SFD notes): F0 = (0, W), K = [[0, W / e], [-W'(eps) / delta, 0]],
+    C_xx = 12 pi mu r^3 / (delta^3 (1 - eps^2)^{3/2}), C_yy = 24 pi mu r^3 / (delta^3 (2 +
+    eps^2) (1 - eps^2)^{1/2}), per unit length."""
+    scale = 12 * math.pi * mu * RADIUS ** 3 / CLEARANCE ** 2
+    load = scale * speed * eps / ((2 + eps ** 2) * math.sqrt(1 - eps ** 2))
+    slope = scale * speed / ((2 + eps ** 2) * math.sqrt(1 - eps ** 2)) * (
+        1 - 2 * eps ** 2 / (2 + eps ** 2) + eps ** 2 / (1 - eps ** 2))
+    C = np.diag([12 * math.pi * mu * RADIUS ** 3 / (CLEARANCE ** 3 * (1 - eps ** 2) ** 1.5),
+                 24 * math.pi * mu * RADIUS ** 3
+                 / (CLEARANCE ** 3 * (2 + eps ** 2) * math.sqrt(1 - eps ** 2))])
+    K = np.array([[0.0, load / (eps * CLEARANCE)], [-slope / CLEARANCE, 0.0]])
+    return np.array([0.0, load]), K, C
+
+
+@pytest.mark.parametrize("eps", [0.2, 0.5, 0.7])
+@pytest.mark.parametrize("name", ["laminar, Re = 100", "at rest"])
+def test_laminar_without_inertia_is_the_long_squeeze_film_damper(name, eps):
+    """Without fluid inertia the laminar gap is the Reynolds equation of the long full-film
+    bearing: the closed forms, times the library's finite-gap laminar factor f Re / 2 = 2 (1 +
+    g)^2 / (2 + g) (exact concentric Couette torque, 1 + 1.5 g), to 1e-12 (64 nodes: the
+    quadrature error at eps = 0.7 is 1e-14). At rest only the squeeze-film damping remains."""
+    rho, mu, speed, f, re = STATES[name]
+    g = CLEARANCE / RADIUS
+    factor = 2 * (1 + g) ** 2 / (2 + g)
+    result = coefficients(eps, STATES[name], nodes=64, inertia=False)
+    F0, K, C = sommerfeld(eps, mu * factor, speed)
+    assert relative(result["C"], C) < 1e-12
+    assert np.abs(result["M"]).max() == 0.0
+    if speed > 0:
+        assert relative(result["K"], K) < 1e-12
+        assert relative(result["F0"], F0) < 1e-12
+    else:
+        assert np.abs(result["K"]).max() == 0.0 and np.abs(result["F0"]).max() == 0.0
+
+
+def test_radial_damping_rises_as_the_squeeze_film_damper():
+    """C_xx / C_xx(0) = (1 - eps^2)^{-3/2}: 1.0631, 1.5396, 2.7456 at eps = 0.2, 0.5, 0.7
+    (values of the closed form, here to 1e-12 through the quadrature)."""
+    state = STATES["laminar, Re = 100"]
+    c0 = coefficients(0.0, state, inertia=False)["C"][0, 0]
+    for eps, expected in ((0.2, 1.0631), (0.5, 1.5396), (0.7, 2.7456)):
+        ratio = coefficients(eps, state, nodes=64, inertia=False)["C"][0, 0] / c0
+        assert ratio == pytest.approx((1 - eps ** 2) ** -1.5, rel=1e-12)
+        assert ratio == pytest.approx(expected, abs=1e-4)
+
+
+@pytest.mark.parametrize("name, eps, bound", [
+    ("laminar, Re = 100", 0.5, 1e-11), ("laminar, Re = 100", 0.7, 1e-6),
+    ("turbulent (paper, 100 krpm, 440 K)", 0.3, 1e-12),
+    ("turbulent (paper, 100 krpm, 440 K)", 0.5, 1e-4)])
+def test_quadrature_converges(name, eps, bound):
+    """The trapezoid rule converges exponentially while the integrands are analytic (like
+    eps'^N, eps' = (1 - sqrt(1 - eps^2)) / eps); on the turbulent branch at eps = 0.5 the
+    rotor wall's local Re crosses the eq. 8/9 window (a C2 step) and it becomes algebraic.
+    Default N = 32 against N = 512: within `bound`; N = 16 is worse than N = 32."""
+    state = STATES[name]
+    fine = coefficients(eps, state, nodes=512, newton=12)
+
+    def error(nodes):
+        result = coefficients(eps, state, nodes=nodes, newton=12)
+        return max(relative(result[k], fine[k]) for k in ("F0", "K", "C", "M"))
+    assert error(32) < bound
+    assert error(16) > error(32)
+
+
+def test_open_end_relief_is_the_concentric_pattern():
+    """end_relieved with eps = 0 gives the concentric relieved coefficients: M, the cross
+    damping w m and the direct stiffness -w^2 m / 4 with the mass factor, the direct damping
+    and the cross stiffness (w / 2) c with the damping factor."""
+    rho, mu, speed, f, re = STATES["turbulent (paper, 100 krpm, 440 K)"]
+    base = coefficients(0.0, STATES["turbulent (paper, 100 krpm, 440 K)"])
+    relieved = {k: np.array(v, dtype=float) for k, v in end_relieved(base, 0.15, 0.11).items()}
+    m, c = base["M"][0, 0] * 0.15, base["C"][0, 0] * 0.11
+    assert relieved["M"] == pytest.approx(m * np.eye(2), rel=1e-14)
+    assert relieved["C"] == pytest.approx(np.array([[c, speed * m], [-speed * m, c]]),
+                                          rel=1e-10)
+    assert relieved["K"] == pytest.approx(np.array([[-speed ** 2 * m / 4, speed * c / 2],
+                                                    [-speed * c / 2, -speed ** 2 * m / 4]]),
+                                          rel=1e-10)
