@@ -32,6 +32,11 @@ GAP_OUTPUTS = ("gap_temperature", "rotor_temperature", "stator_temperature",
 # (kg, N s/m, kg, N/m, N s/m; G and Cr divided by w), the wall-law factor kappa and the
 # long-gap totals of M and C (their ratio to the totals is the end relief).
 FLUID_OUTPUTS = MATRIX_NAMES + ("kappa", "long_gap_M", "long_gap_C")
+# Further fluid outputs of an eccentric gap: the 2x2 totals over the confined length of the
+# added mass, damping and stiffness in x, y (concentric part included: damping C + w G,
+# stiffness K + w Cr), the total static force (N), and every element's eps and angle (rad).
+ECCENTRIC_OUTPUTS = ("matrix_M", "matrix_C", "matrix_K", "static_force_total",
+                     "element_eccentricity", "element_angle")
 TEMPERATURES = ("gap_temperature", "rotor_temperature", "stator_temperature",
                 "housing_temperature")
 # Moderate confinement: the gap/radius range the fluid model is built for (paper sec. 1-2:
@@ -118,21 +123,33 @@ def check_confinement(gap, source=""):
 
 
 def coupled_system(problem, components, speed, p, structure, coupling, variant=None,
-                   rootfinder="newton", thermal_max_iter=50, layout=None):
+                   rootfinder="newton", thermal_max_iter=50, layout=None, nominal=None):
     """Return (system Function (speed, p) -> M..Cr, gap_residual; gap Function (speed, p) ->
     gap quantities and the fluid coefficients per unit length, fluid_M ... fluid_Cr).
 
     rootfinder: the thermal network's CasADi plugin, 'newton' or 'fast_newton' (the latter can
-    be code-generated, rotor_opt.codegen)."""
+    be code-generated, rotor_opt.codegen). An eccentric gap (real layout) adds the anisotropic
+    part of its coefficients (rotor_opt.eccentric) and the gap Function the ECCENTRIC_OUTPUTS;
+    its static equilibrium is solved at the nominal parameters `nominal`."""
     confinement = problem.confinements[0]
+    eccentric = confinement.eccentric
+    if eccentric and (variant or confinement.forces) != "derived":
+        from .errors import ProblemError
+
+        raise ProblemError(problem.source, f"{confinement.name}.eccentricity",
+                           "the eccentric gap is modelled with the derived fluid forces only, "
+                           f"not {variant!r}")
     thermal = components.get("thermal", problem.thermal)
     gap = gap_spec(problem, components, confinement)
     # The thermal rootfinder is MX: evaluate the SX gap inputs through an SX Function on MX.
+    spec = components[confinement.name]
+    given = (0.0, 0.0) if spec.eccentricity is None else (spec.eccentricity,
+                                                          spec.eccentricity_angle)
     inputs = ca.Function("gap_inputs", [speed, p], [
         gap.radius, gap.clearance, gap.length, thermal.ambient_temperature,
-        thermal.ambient_pressure, thermal.housing_heat_transfer_coefficient])
+        thermal.ambient_pressure, thermal.housing_heat_transfer_coefficient, *given])
     speed_mx, p_mx = ca.MX.sym("speed"), ca.MX.sym("p", p.shape[0])
-    radius, clearance, length, t_amb, p_amb, h_housing = inputs(speed_mx, p_mx)
+    radius, clearance, length, t_amb, p_amb, h_housing, *given_mx = inputs(speed_mx, p_mx)
     section = next(s for s in problem.sections if s.name == confinement.section)
     numeric_gap = GapSpec(radius=section.outer_diameter / 2,
                                           clearance=confinement.clearance,
@@ -149,7 +166,7 @@ def coupled_system(problem, components, speed, p, structure, coupling, variant=N
     # Fluid matrices (SX) as a function of the gap state.
     gap_symbols = {k: ca.SX.sym(k) for k in ("density", "viscosity", "friction", "reynolds")}
     elements = fluid_elements(problem, components)
-    per_element, kappa, long_gap = fluid_per_element(
+    per_element, kappa, long_gap, relief = fluid_per_element(
         gap, confinement, variant or confinement.forces, speed, len(elements), **gap_symbols)
     # The concentric gap is isotropic: assembled in complex form, embedded in the model's.
     assembler = Assembler(structure.size1_out(0) if layout is None else layout.n_complex)
@@ -162,8 +179,22 @@ def coupled_system(problem, components, speed, p, structure, coupling, variant=N
         layout.embed(assembler.matrices())
     arguments = ["speed", "p", *gap_symbols]
     symbols = [speed, p, *gap_symbols.values()]
-    fluid = ca.Function("fluid", symbols, [fluid_matrices[k] for k in MATRIX_NAMES],
-                        arguments, list(MATRIX_NAMES))
+    extra_names, extra = [], []
+    if eccentric:
+        eps = ca.SX.sym("eccentricity", len(elements))
+        angle = ca.SX.sym("eccentricity_angle", len(elements))
+        anisotropic, extra = eccentric_terms(
+            gap, speed, elements, per_element, long_gap, relief, layout, eps, angle,
+            gap_symbols)
+        fluid_matrices = {k: fluid_matrices[k] + anisotropic[k] if k in anisotropic else
+                          fluid_matrices[k] for k in MATRIX_NAMES}
+        extra_names = ["static_force"] + [f"matrix_{k}" for k in ("M", "C", "K")] + \
+            ["static_force_total", "element_eccentricity", "element_angle"]
+        extra = [anisotropic["static_force"]] + extra + [eps, angle]
+        arguments += ["eccentricity", "eccentricity_angle"]
+        symbols += [eps, angle]
+    fluid = ca.Function("fluid", symbols, [fluid_matrices[k] for k in MATRIX_NAMES] + extra,
+                        arguments, list(MATRIX_NAMES) + extra_names)
     # totals over the confined length, the wall-law factor and the long-gap totals (the same
     # kappa, no end relief: their ratio is the relief)
     coefficients = ca.Function(
@@ -175,48 +206,103 @@ def coupled_system(problem, components, speed, p, structure, coupling, variant=N
     gap_inputs = dict(speed=speed_mx, p=p_mx, density=state["air_density"],
                       viscosity=state["air_viscosity"], friction=state["friction_coefficient"],
                       reynolds=state["reynolds"])
+    if eccentric:
+        if confinement.equilibrium:
+            from .equilibrium import solve_equilibrium
+
+            state_function = ca.Function("equilibrium_state", [speed_mx, p_mx], [
+                state["air_density"], state["air_viscosity"], state["friction_coefficient"],
+                state["reynolds"], state["gap_valid"]])
+            numbers = solve_equilibrium(problem, structure, fluid, state_function, layout,
+                                        elements, nominal)
+        else:
+            numbers = [ca.repmat(value, len(elements), 1) for value in given_mx]
+        gap_inputs.update(eccentricity=numbers[0], eccentricity_angle=numbers[1])
     wet = fluid(**gap_inputs)
     total = coefficients(**gap_inputs)
     system = ca.Function("system", [speed_mx, p_mx],
                          [dry[k] + wet[k] for k in MATRIX_NAMES]
                          + [state["residual_norm"], state["gap_valid"]],
                          ["speed", "p"], list(MATRIX_NAMES) + ["gap_residual", "gap_valid"])
+    extra_outputs = ECCENTRIC_OUTPUTS if eccentric else ()
     gap_function = ca.Function("gap_state", [speed_mx, p_mx],
                                [state[k] for k in GAP_OUTPUTS]
-                               + [total[k] for k in FLUID_OUTPUTS],
+                               + [total[k] for k in FLUID_OUTPUTS]
+                               + [wet[k] for k in extra_outputs],
                                ["speed", "p"],
-                               list(GAP_OUTPUTS) + [f"fluid_{k}" for k in FLUID_OUTPUTS])
+                               list(GAP_OUTPUTS) + [f"fluid_{k}" for k in FLUID_OUTPUTS]
+                               + [f"fluid_{k}" for k in extra_outputs])
     return system, gap_function
 
 
 def fluid_per_element(gap, confinement, variant, speed, count, density, viscosity, friction,
                       reynolds):
     """(per-length fluid coefficients {M, C, G, K, Cr} of each of the `count` equal confined
-    elements, kappa, the long-gap per-length coefficients) (rotor_opt.fluid). Derived forces: the wall-law factor of the confinement's
-    `linearisation` (friction.wall_law_factors, or 1 frozen), and with open `ends` the axial
-    relief of each element (fluid.end_relief); the printed / restored variants are the paper's
-    long-gap formulas."""
+    elements, kappa, the long-gap per-length coefficients, each element's (mass, damping)
+    relief factors) (rotor_opt.fluid). Derived forces: the wall-law factor of the
+    confinement's `linearisation` (friction.wall_law_factors, or 1 frozen), and with open
+    `ends` the axial relief of each element (fluid.end_relief); the printed / restored
+    variants are the paper's long-gap formulas."""
     from .friction import wall_law_factors
 
     if variant != "derived":
         long_gap = annulus_coefficients(gap.radius, gap.clearance, density, friction, speed,
                                         variant)
-        return [long_gap] * count, 1.0 + 0 * speed, long_gap
+        return [long_gap] * count, 1.0 + 0 * speed, long_gap, [(1.0, 1.0)] * count
     kappa, kappa_z = wall_law_factors(reynolds, gap.clearance / gap.radius) \
         if confinement.linearisation == "regime" else (1.0, 0.5)
     long_gap = annulus_coefficients(gap.radius, gap.clearance, density, friction, speed,
                                     kappa=kappa, viscosity=viscosity)
     if confinement.ends == "closed":
-        return [long_gap] * count, kappa, long_gap
+        return [long_gap] * count, kappa, long_gap, [(1.0, 1.0)] * count
     beta = friction_rate(gap.radius, gap.clearance, density, friction, speed, kappa, viscosity)
     beta_z = beta * kappa_z / kappa
-    result = []
+    result, relief = [], []
     for k in range(count):  # element k spans t = 2 z / l - 1 in [2k/n - 1, 2(k+1)/n - 1]
         mass, damping = end_relief(long_gap["M"], long_gap["C"], speed, gap.length,
                                    gap.radius, beta, beta_z, 2 * k / count - 1,
                                    2 * (k + 1) / count - 1)
         result.append(swirling_frame(mass, damping, speed))
-    return result, kappa, long_gap
+        relief.append((mass / long_gap["M"], damping / long_gap["C"]))
+    return result, kappa, long_gap, relief
+
+
+def eccentric_terms(gap, speed, elements, per_element, long_gap, relief, layout, eps, angle,
+                    gap_symbols):
+    """The anisotropic part of an eccentric gap's fluid terms on the real layout, and the
+    static force (docs/fluid-forces-derivation.md sec. 12).
+
+    Element k at eccentricity eps[k], angle[k] gets the long-gap eccentric coefficients less
+    the concentric ones (rotor_opt.eccentric: zero to round-off at eps = 0), relieved by its
+    open-end factors (end_relieved) and rotated to its angle; lumped half to each node's x, y.
+    Returns ({M, C, K: n_dof matrices, static_force: n_dof vector}, [2x2 totals of M, C, K
+    over the gap, the concentric part included; the total static force])."""
+    from .eccentric import concentric_matrices, eccentric_coefficients, end_relieved, rotated
+
+    concentric = concentric_matrices(long_gap, speed)
+    real = Assembler(layout.n_dof)
+    force = ca.SX.zeros(layout.n_dof)
+    totals = {k: ca.SX.zeros(2, 2) for k in ("M", "C", "K")}
+    total_force = ca.SX.zeros(2)
+    for k, element in enumerate(elements):
+        base = eccentric_coefficients(eps[k], gap.radius, gap.clearance, gap_symbols["density"],
+                                      gap_symbols["viscosity"], speed, gap_symbols["friction"],
+                                      gap_symbols["reynolds"])
+        increment = {name: base[name] - concentric[name] for name in ("M", "C", "K")}
+        increment["F0"] = base["F0"]
+        local = rotated(end_relieved(increment, *relief[k]), angle[k])
+        isotropic = concentric_matrices(per_element[k], speed)
+        for name in ("M", "C", "K"):
+            totals[name] = totals[name] + (isotropic[name] + local[name]) * element.length
+        total_force = total_force + local["F0"] * element.length
+        for node in (element.first_node, element.first_node + 1):
+            dofs = list(layout.displacement(node))
+            real.add(dofs, {name: local[name] * element.length / 2 for name in ("M", "C", "K")})
+            force[dofs] = force[dofs] + local["F0"] * element.length / 2
+    matrices = real.matrices()
+    anisotropic = {name: matrices[name] for name in ("M", "C", "K")}
+    anisotropic["static_force"] = force
+    return anisotropic, [totals["M"], totals["C"], totals["K"], total_force]
 
 
 def _replace_unchecked(spec, **changes):

@@ -180,8 +180,8 @@ def check_eccentricity(eccentricity, ends="closed", where=""):
     if eccentricity > limit:
         model = "the eccentric gap model" + (" (long gap)" if ends == "closed" else
                                              " with open ends (factorised end relief)")
-        warnings.warn(range_warning(f"{where}: eccentricity" if where else "eccentricity",
-                                    eccentricity, (0.0, limit), model), stacklevel=3)
+        warnings.warn(range_warning(where or "eccentricity", eccentricity, (0.0, limit), model),
+                      stacklevel=3)
 
 
 def static_eccentricity(x, y, clearance):

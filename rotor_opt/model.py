@@ -116,7 +116,9 @@ class RotorModel:
             return None
         self.gap_state(speed, parameters, check_ranges=False)  # raises unless accepted
         out = _evaluate(self.gap_function, speed, self.parameter_vector(parameters))
-        value = {k: v.item() for k, v in out.items() if k.startswith("fluid_")}
+        value = {k: v.item() for k, v in out.items() if k.startswith("fluid_") and v.size == 1}
+        if "fluid_matrix_M" in out:
+            return _eccentric_coefficients(out, value)
         return {"added_mass_kg": value["fluid_M"],
                 "direct_damping_Ns_m": value["fluid_C"],
                 "cross_damping_Ns_m": float(speed) * value["fluid_G"],
@@ -129,6 +131,29 @@ class RotorModel:
 
 def _ratio(a, b):
     return a / b if b != 0 else 1.0
+
+
+def _eccentric_coefficients(out, value):
+    """fluid_coefficients of an eccentric gap: the scalar keys are the isotropic parts of the
+    2x2 totals (mean direct terms, mean skew cross terms: the concentric values at eps = 0),
+    and the matrices in x, y, the static force and the eccentricity follow."""
+    M, C, K = (np.array(out[f"fluid_matrix_{k}"]) for k in ("M", "C", "K"))
+    eps = np.array(out["fluid_element_eccentricity"]).ravel()
+    angle = np.array(out["fluid_element_angle"]).ravel()
+    force = np.array(out["fluid_static_force_total"]).ravel()
+    return {"added_mass_kg": float(M[0, 0] + M[1, 1]) / 2,
+            "direct_damping_Ns_m": float(C[0, 0] + C[1, 1]) / 2,
+            "cross_damping_Ns_m": float(C[0, 1] - C[1, 0]) / 2,
+            "direct_stiffness_N_m": float(K[0, 0] + K[1, 1]) / 2,
+            "cross_stiffness_N_m": float(K[0, 1] - K[1, 0]) / 2,
+            "kappa": value["fluid_kappa"],
+            "end_relief_mass": value["fluid_M"] / value["fluid_long_gap_M"],
+            "end_relief_damping": _ratio(value["fluid_C"], value["fluid_long_gap_C"]),
+            "eccentricity": [float(v) for v in eps],
+            "eccentricity_angle_deg": [float(np.degrees(v)) for v in angle],
+            "mass_matrix_kg": M.tolist(), "damping_matrix_Ns_m": C.tolist(),
+            "stiffness_matrix_N_m": K.tolist(),
+            "static_force_N": force.tolist()}
 
 
 def matrices_over(model, speeds, parameters=None, sparse=False):
@@ -305,7 +330,7 @@ def build_model(problem, parameters=None, coupling=None, fluid_forces=None,
 
         function, gap_function = coupled_system(problem, components, speed, p, structure,
                                                 coupling, fluid_forces, rootfinder,
-                                                thermal_max_iter, layout)
+                                                thermal_max_iter, layout, nominal)
     n_dof = layout.n_dof
     return RotorModel(problem=problem, node_positions=tuple(positions), n_dof=n_dof,
                       parameter_names=names, parameter_values=nominal, function=function,
@@ -317,9 +342,11 @@ def build_model(problem, parameters=None, coupling=None, fluid_forces=None,
 
 def model_form(problem, components):
     """'complex' when every support and housing is isotropic (the half-size model), else
-    'real' (the general model in x, y coordinates: rotor_opt.assembly.DofLayout)."""
+    'real' (the general model in x, y coordinates: rotor_opt.assembly.DofLayout), which an
+    eccentric gap needs too (its coefficients are anisotropic: rotor_opt.eccentric)."""
     from .elements import isotropic
 
     specs = [components[s.name] for s in problem.supports] + \
         [components[h.name] for h in problem.housings]
-    return "complex" if all(isotropic(spec) for spec in specs) else "real"
+    eccentric = any(gap.eccentric for gap in problem.confinements)
+    return "complex" if all(isotropic(spec) for spec in specs) and not eccentric else "real"

@@ -135,6 +135,9 @@ class Analysis:
     response_nodes: tuple[int, ...] = ()
     # (minimum, maximum continuous) operating speed [rad/s] (API 684); None: the speed alone
     operating_range: tuple[float, float] | None = None
+    # gravitational acceleration [m/s^2] along -y, the load of the static equilibrium of an
+    # eccentric gap (Confinement.equilibrium)
+    gravity: float = 9.80665
 
 
 @dataclass(frozen=True)
@@ -235,6 +238,22 @@ class Confinement:
     forces: str = "derived"
     linearisation: str = "regime"  # FRICTION_LINEARISATIONS (derived forces only)
     ends: str = "open"  # GAP_ENDS (derived forces only; "closed" is the long-gap model)
+    # Static eccentricity of the rotor in the bore (rotor_opt.eccentric): None is the
+    # concentric gap (complex model); a ratio eps = e / delta in [0, 1) at the angle
+    # eccentricity_angle [rad] from +x towards +y (real model), held at every speed; or, with
+    # equilibrium, the static equilibrium under gravity, the magnetic pull and the gap's static
+    # fluid force at the analysis speed (rotor_opt.equilibrium).
+    eccentricity: float | None = None
+    eccentricity_angle: float = -math.pi / 2
+    equilibrium: bool = False
+    # Unbalanced magnetic pull coefficient k_m >= 0 [N/m] of a motor gap: a force k_m e
+    # towards the narrow side, i.e. a stiffness -k_m spread over the confined length.
+    magnetic_pull: float = 0.0
+
+    @property
+    def eccentric(self):
+        """Whether the gap is modelled eccentric (its coefficients anisotropic)."""
+        return self.eccentricity is not None or self.equilibrium
 
     @property
     def length(self):

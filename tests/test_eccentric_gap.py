@@ -70,20 +70,24 @@ def test_zero_eccentricity_is_the_concentric_model(name):
             1e-10 * np.abs(reference["K"]).max() * CLEARANCE
 
 
-@pytest.mark.parametrize("name, eps", [("turbulent (paper, 100 krpm, 440 K)", 0.3),
-                                       ("laminar, Re = 100", 0.5)])
-def test_coefficients_against_finite_differences_of_the_nonlinear_bulk_flow(name, eps):
+@pytest.mark.parametrize("name, eps, nodes", [
+    ("turbulent (paper, 100 krpm, 440 K)", 0.3, 32), ("laminar, Re = 100", 0.5, 32),
+    pytest.param("turbulent (paper, 100 krpm, 440 K)", 0.5, 128, marks=pytest.mark.slow)])
+def test_coefficients_against_finite_differences_of_the_nonlinear_bulk_flow(name, eps, nodes):
     """Static force and K, C, M against the nonlinear equations solved on a 4th-order staggered
     grid (Richardson 64/128) and linearised by central differences in the displacement, the
-    velocity and the acceleration of the film. Tolerance: 10 times the Richardson spread (the
-    grid's truncation estimate) plus 1e-8 for the central differences' rounding (step 1e-6 of
-    the scales: eps_mach / 1e-6 = 2e-10, amplified by the Jacobian's conditioning)."""
+    velocity and the acceleration of the film. Tolerance: the Richardson spread (the change
+    from the finer grid to the extrapolation, which bounds the extrapolation's own error:
+    6e-7 at eps = 0.3, 1.4e-7 laminar, 2.3e-6 at 0.5) plus 1e-8 for the central differences'
+    rounding (step 1e-6 of the scales: eps_mach / 1e-6 = 2e-10, times the Jacobian's
+    conditioning). Measured: 3e-9, 2e-9, 4e-7. At eps = 0.5 on the turbulent branch the
+    default 32 nodes leave 4e-5 (test_quadrature_converges), so 128 there."""
     rho, mu, speed, f, re = STATES[name]
     shear = eccentric_reference.Shear(RADIUS, CLEARANCE, rho, mu, speed, f, re)
     F0, K, C, M, spread = eccentric_reference.richardson(RADIUS, CLEARANCE, rho, speed, shear,
                                                           eps)
-    result = coefficients(eps, STATES[name])
-    tolerance = 10 * spread + 1e-8
+    result = coefficients(eps, STATES[name], nodes=nodes)
+    tolerance = spread + 1e-8
     for key, reference in (("F0", F0), ("K", K), ("C", C), ("M", M)):
         assert relative(result[key], reference) < tolerance, key
 
@@ -190,3 +194,23 @@ def test_open_end_relief_is_the_concentric_pattern():
     assert relieved["K"] == pytest.approx(np.array([[-speed ** 2 * m / 4, speed * c / 2],
                                                     [-speed * c / 2, -speed ** 2 * m / 4]]),
                                           rel=1e-10)
+
+
+def test_tangential_damping_is_twice_the_long_pi_film_damper_of_ross():
+    """ROSS's SqueezeFilmDamper (geometry "end_seals": the long, sealed damper, pi film,
+    circular centred orbit) gives C = 12 pi mu L (R/c)^3 / ((2 + eps^2) (1 - eps^2)^{1/2}); the full 2 pi film
+    carries twice the tangential force: our C_yy at rest, inertia off, divided by the
+    library's finite-gap laminar factor 2 (1 + g)^2 / (2 + g), times L, is twice it (1e-12)."""
+    ross = pytest.importorskip("ross")
+    length, radius, clearance = 0.9 * 0.0254, 2.55 * 0.0254, 0.003 * 0.0254
+    for eps in (0.2, 0.5):
+        damper = ross.SqueezeFilmDamper(n=0, frequency=[1000.0], axial_length=length,
+                                        journal_radius=radius, radial_clearance=clearance,
+                                        eccentricity_ratio=eps, lubricant="ISOVG32",
+                                        geometry="end_seals", cavitation=True)
+        mu, g = damper.lubricant, clearance / radius
+        f = float(friction.friction_coefficient(0.0, g))
+        ours = eccentric_coefficients(eps, radius, clearance, 870.0, mu, 0.0, f, 0.0,
+                                      nodes=64, inertia=False)
+        c_yy = float(ours["C"][1, 1]) / (2 * (1 + g) ** 2 / (2 + g)) * length
+        assert c_yy == pytest.approx(2 * damper.cxx[0], rel=1e-12)

@@ -19,7 +19,7 @@ real in the general one (the assembly embeds the complex part, rotor_opt.assembl
 a new element kind is a class here and one line there (docs/architecture.md).
 """
 from ..specs import element_sections
-from .confined import ConfinedFluidElement, confined_element_matrices
+from .confined import ConfinedFluidElement, MagneticPullElement, confined_element_matrices
 from .disc import DiscElement, disc_inertia, disc_matrices
 from .shaft import ShaftElement, shaft_element_matrices, shear_coefficient
 from .support import HousingElement, SupportElement, isotropic, support_matrices
@@ -40,9 +40,15 @@ def structural_elements(problem, layout):
                              layout.form)
     for index, housing in enumerate(problem.housings):
         yield HousingElement(housing.name, tuple(layout.housing(index)), layout.form)
+    for gap in problem.confinements:
+        if gap.magnetic_pull != 0:
+            count = gap.end_node - gap.start_node
+            for node in range(gap.start_node, gap.end_node):
+                yield MagneticPullElement(gap.name, node, 1 / count)
 
 
-__all__ = ["ConfinedFluidElement", "DiscElement", "HousingElement", "ShaftElement",
+__all__ = ["ConfinedFluidElement", "DiscElement", "HousingElement", "MagneticPullElement",
+           "ShaftElement",
            "SupportElement", "isotropic",
            "confined_element_matrices", "disc_inertia", "disc_matrices",
            "shaft_element_matrices", "shear_coefficient", "structural_elements",

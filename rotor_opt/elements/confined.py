@@ -20,6 +20,28 @@ def confined_element_matrices(per_length, element_length):
 
 
 @dataclass(frozen=True)
+class MagneticPullElement:
+    """The unbalanced magnetic pull of a motor gap over one confined element: the negative
+    stiffness -k_m L_e / l (k_m the pull coefficient of the whole gap of length l, N/m),
+    isotropic, lumped half to each node's displacement (complex form)."""
+
+    confinement: str
+    first_node: int
+    share: float  # L_e / l of the element
+    form: str = "complex"
+
+    @property
+    def dofs(self):
+        """[u1, psi1, u2, psi2] of the element."""
+        return element_dofs(self.first_node)
+
+    def matrices(self, components, speed=None):
+        """{"K": -k_m L_e / l / 2 on both displacements}."""
+        half = -components[self.confinement].magnetic_pull * self.share / 2
+        return {"K": ca.diag(ca.vertcat(half, 0 * half, half, 0 * half))}
+
+
+@dataclass(frozen=True)
 class ConfinedFluidElement:
     """The gap fluid over one confined shaft element (rotor_opt.coupling builds these)."""
 

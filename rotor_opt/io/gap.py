@@ -49,9 +49,45 @@ def _confinement(table, index, problem, locate):
     linearisation = table.string("linearisation", default="regime",
                                  allowed=FRICTION_LINEARISATIONS)
     ends = table.string("ends", default="open", allowed=GAP_ENDS)
+    eccentric = _eccentricity(table, forces, linearisation, ends)
+    magnetic_pull = table.quantity("magnetic_pull", "stiffness", default=0.0, nonnegative=True)
     table.finish()
     return Confinement(name, start_node, end_node, start, end, section.name, clearance, forces,
-                       linearisation, ends)
+                       linearisation, ends, magnetic_pull=magnetic_pull, **eccentric)
+
+
+def _eccentricity(table, forces, linearisation, ends):
+    """The static eccentricity keys: eccentricity (a ratio in [0, 1) or "equilibrium") and
+    eccentricity_angle (a given eccentricity only)."""
+    from ..eccentric import check_eccentricity
+
+    value = table.raw("eccentricity")
+    if value is None:
+        if table.has("eccentricity_angle"):
+            raise ProblemError(table.source, table.where("eccentricity_angle"),
+                               "needs an eccentricity (a ratio in [0, 1))")
+        return {}
+    if forces != "derived" or linearisation != "regime":
+        raise ProblemError(table.source, table.where("eccentricity"),
+                           "the eccentric gap is modelled for forces = \"derived\" with "
+                           "linearisation = \"regime\" only")
+    if value == "equilibrium":
+        if table.has("eccentricity_angle"):
+            raise ProblemError(table.source, table.where("eccentricity_angle"),
+                               "is found by the equilibrium (eccentricity = \"equilibrium\"); "
+                               "give a ratio to set it")
+        return {"equilibrium": True}
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+            not 0 <= value < 1:
+        raise ProblemError(table.source, table.where("eccentricity"),
+                           f"must be a ratio e / clearance in [0, 1) or \"equilibrium\", "
+                           f"got {value!r}")
+    check_eccentricity(value, ends, f"{table.source}: {table.where('eccentricity')}")
+    angle = table.quantity("eccentricity_angle", "angle", default=None)
+    result = {"eccentricity": float(value)}
+    if angle is not None:
+        result["eccentricity_angle"] = angle
+    return result
 
 
 def _thermal(root):

@@ -369,6 +369,8 @@ def _analysis(root, locate):
             raise ProblemError(table.source, table.where("operating_range"),
                                "the minimum speed must not exceed the maximum")
         operating_range = tuple(values)
+    gravity = table.quantity("gravity", "acceleration", default=Analysis.gravity,
+                             nonnegative=True)
     table.finish()
     return Analysis(speed=speed, speeds=speeds, response_nodes=tuple(nodes),
-                    operating_range=operating_range)
+                    operating_range=operating_range, gravity=gravity)

@@ -1,0 +1,182 @@
+"""The eccentric gap in the model (docs/fluid-forces-derivation.md sec. 12.6-12.8): eps = 0 is
+the concentric model, the static equilibrium of a rigid rotor against hand calculations, the
+steady --json matrices against the per-length coefficients, derivatives with respect to the
+eccentricity and the clearance against finite differences, the problem-file keys."""
+import json
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+from scipy.optimize import fsolve
+
+import rotor_opt as ro
+from rotor_opt.assembly import DofLayout
+from rotor_opt.catalog import confined_rigid_rotor
+from rotor_opt.cli import main
+from rotor_opt.eccentric import eccentric_coefficients, rotated
+from rotor_opt.matrices import MATRIX_NAMES
+from rotor_opt.warnings import RangeWarning
+from test_codegen import write_toml
+
+GRAVITY = 9.80665
+
+
+def with_gap(problem, **changes):
+    import dataclasses
+
+    gap = dataclasses.replace(problem.confinements[0], **changes)
+    return problem.replace(confinements=(gap,))
+
+
+def test_zero_eccentricity_is_the_concentric_model():
+    """The paper rotor (open ends) with eccentricity = 0: the real model's M, C, G, K, Cr equal
+    the concentric complex model embedded in x, y to round-off (1e-10 of each matrix's largest
+    entry) at rest and at 100 krpm."""
+    problem = ro.load_problem(ro.shipped_problem("paper_rotor"))
+    concentric = ro.build_model(problem)
+    eccentric = ro.build_model(with_gap(problem, eccentricity=0.0))
+    assert (concentric.form, eccentric.form) == ("complex", "real")
+    layout = DofLayout(concentric.n_nodes, 0, "real")
+    for speed in (0.0, ro.rad_s(100000)):
+        reference = concentric.matrices(speed)
+        embedded = layout.embed({k: ca.DM(getattr(reference, k)) for k in MATRIX_NAMES})
+        result = eccentric.matrices(speed)
+        for k in MATRIX_NAMES:
+            expected = np.array(embedded[k])
+            assert np.abs(getattr(result, k) - expected).max() <= \
+                1e-10 * np.abs(expected).max(), k
+
+
+def rigid_rotor(eccentricity, magnetic_pull, speed, stiffness=1e5):
+    """The confined rigid cylinder (r = 20 mm, l = 40 mm, closed ends) with its equilibrium."""
+    data = confined_rigid_rotor(support_stiffness=stiffness, stiffening=1e3)
+    data["confinement"][0].update(eccentricity=eccentricity, magnetic_pull=magnetic_pull)
+    data["analysis"] = {"speed": speed}
+    return data
+
+
+def test_static_equilibrium_at_rest_is_the_hand_calculation():
+    """At rest the gap carries no static force: e = m g / (2 k - k_m) straight down, m = rho pi
+    r^2 l. The shaft is 1000 times steel's stiffness: flexibility ~1e-8 of the sag
+    (tolerance 1e-6)."""
+    k, pull = 1e5, 6e4
+    model = ro.build_model(ro.problem_from_dict(rigid_rotor("equilibrium", pull, 0.0, k)),
+                           coupling="isothermal")
+    mass = 7850 * math.pi * 0.02 ** 2 * 0.04
+    expected = mass * GRAVITY / (2 * k - pull) / 5e-4
+    coefficients = model.fluid_coefficients(0.0)
+    assert expected == pytest.approx(0.05528, abs=1e-5)
+    assert coefficients["eccentricity"] == pytest.approx([expected] * 4, rel=1e-6)
+    assert coefficients["eccentricity_angle_deg"] == pytest.approx([-90.0] * 4, abs=1e-6)
+
+
+def test_static_equilibrium_at_speed_is_the_hand_calculation():
+    """At 2000 rad/s (Re 1300, eq. 8) the rigid rotor's two equations (2 k - k_m) e = m g (0,
+    -1) + l F0(e), F0 the gap's static force per length (rotor_opt.eccentric at the model's gap
+    state), solved by scipy's fsolve: the same eccentricity and attitude to 1e-6 (shaft
+    flexibility 1e-8). The tangential fluid force turns the rotor off the vertical."""
+    k, pull, speed = 1e5, 6e4, 2000.0
+    model = ro.build_model(ro.problem_from_dict(rigid_rotor("equilibrium", pull, speed, k)),
+                           coupling="isothermal")
+    state = model.gap_state(speed)
+    mass = 7850 * math.pi * 0.02 ** 2 * 0.04
+
+    def residual(position):
+        eps, angle = math.hypot(*position) / 5e-4, math.atan2(position[1], position[0])
+        base = eccentric_coefficients(eps, 0.02, 5e-4, state["air_density"],
+                                      state["air_viscosity"], speed,
+                                      state["friction_coefficient"], state["reynolds"])
+        force = np.array(rotated(base, angle)["F0"]).ravel() * 0.04
+        return (2 * k - pull) * np.asarray(position) - np.array([0, -mass * GRAVITY]) - force
+    x, y = fsolve(residual, [0.0, -mass * GRAVITY / (2 * k - pull)], xtol=1e-14)
+    coefficients = model.fluid_coefficients(speed)
+    assert coefficients["eccentricity"] == pytest.approx([math.hypot(x, y) / 5e-4] * 4,
+                                                         rel=1e-6)
+    angle = math.degrees(math.atan2(y, x))
+    assert coefficients["eccentricity_angle_deg"] == pytest.approx([angle] * 4, abs=1e-5)
+    assert abs(angle + 90) > 0.5  # the attitude of the cross-coupled gap: 1.1 degrees here
+
+
+def test_steady_json_gives_the_eccentric_totals(tmp_path, capsys):
+    """`steady --json` of a rigid rotor at eps = 0.3 (closed ends, 4 equal elements): the 2x2
+    matrices and the static force are the per-length coefficients times the length (1e-12),
+    the scalar keys their isotropic parts, and the model's matrices hold them (sum over the
+    nodes' x, y blocks of M, C + w G, K + w Cr, the structure removed)."""
+    data = rigid_rotor(0.3, 0.0, 3000.0)
+    data["problem"] = {"name": "eccentric_rotor"}
+    path = write_toml(data, tmp_path / "eccentric.toml")
+    assert main(["steady", str(path), "--coupling", "isothermal", "--json"]) == 0
+    coefficients = json.loads(capsys.readouterr().out)["fluid_coefficients"]
+    model = ro.build_model(ro.load_problem(path), coupling="isothermal")
+    state = model.gap_state(3000.0)
+    base = rotated(eccentric_coefficients(
+        0.3, 0.02, 5e-4, state["air_density"], state["air_viscosity"], 3000.0,
+        state["friction_coefficient"], state["reynolds"]), -math.pi / 2)
+    for key, name in (("mass_matrix_kg", "M"), ("damping_matrix_Ns_m", "C"),
+                      ("stiffness_matrix_N_m", "K")):
+        expected = np.array(base[name]) * 0.04
+        assert np.array(coefficients[key]) == pytest.approx(expected, rel=1e-12, abs=0), key
+    assert coefficients["static_force_N"] == pytest.approx(
+        np.array(base["F0"]).ravel() * 0.04, rel=1e-12)
+    C = np.array(coefficients["damping_matrix_Ns_m"])
+    assert coefficients["direct_damping_Ns_m"] == pytest.approx((C[0, 0] + C[1, 1]) / 2,
+                                                                rel=1e-14)
+    assert coefficients["cross_damping_Ns_m"] == pytest.approx((C[0, 1] - C[1, 0]) / 2,
+                                                               rel=1e-14)
+    wet, dry = model.matrices(3000.0), model.structure_matrices()
+    damping = wet.damping() - dry.damping(3000.0)
+    block = sum(damping[4 * n:4 * n + 2, 4 * n:4 * n + 2] for n in range(model.n_nodes))
+    assert block == pytest.approx(C, rel=1e-10)
+
+
+def test_derivatives_with_respect_to_eccentricity_and_clearance():
+    """d(the gap's 2x2 totals of M, C, K and its static force) / d(eps, clearance) from CasADi
+    against central differences (relative step 1e-5: truncation ~1e-10, rounding ~1e-11 /
+    1e-5): to 1e-6 of the largest entry. (The gap's totals, not the model's matrices: the
+    stiffened shaft's 1e10 N/m entries would leave 1e-6 / 1e-5 rounding in a difference.)"""
+    problem = ro.problem_from_dict(rigid_rotor(0.3, 0.0, 3000.0))
+    model = ro.build_model(problem, ["gap.eccentricity", "gap.clearance"],
+                           coupling="isothermal")
+    speed, nominal = 3000.0, model.parameter_vector()
+    p = ca.MX.sym("p", 2)
+    function = model.gap_function
+    out = function(speed=speed, p=p)
+    for name in ("fluid_matrix_M", "fluid_matrix_C", "fluid_matrix_K",
+                 "fluid_static_force_total"):
+        exact = np.array(ca.Function("j", [p], [ca.jacobian(ca.vec(out[name]), p)])(nominal))
+        for k in range(2):
+            h = 1e-5 * nominal[k]
+            step = np.zeros(2)
+            step[k] = h
+            plus, minus = (np.array(function(speed=speed, p=nominal + s)[name]).ravel(
+                order="F") for s in (step, -step))
+            difference = (plus - minus) / (2 * h)
+            assert np.abs(exact[:, k] - difference).max() <= \
+                1e-6 * np.abs(difference).max(), (name, k)
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"eccentricity": 1.0}, "must be a ratio e / clearance in [0, 1)"),
+    ({"eccentricity": -0.1}, "must be a ratio e / clearance in [0, 1)"),
+    ({"eccentricity": "sag"}, "must be a ratio e / clearance in [0, 1)"),
+    ({"eccentricity_angle": "10 deg"}, "needs an eccentricity"),
+    ({"eccentricity": "equilibrium", "eccentricity_angle": "10 deg"},
+     "is found by the equilibrium"),
+    ({"eccentricity": 0.2, "forces": "printed"}, "derived"),
+    ({"magnetic_pull": "-1 N/m"}, "must be >= 0")])
+def test_bad_eccentricity_keys_are_one_line_errors(tmp_path, capsys, entry, message):
+    data = confined_rigid_rotor()
+    data["confinement"][0].update(entry)
+    path = write_toml(data, tmp_path / "bad.toml")
+    assert main(["modes", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "confinement" in err and message in err, err
+
+
+@pytest.mark.parametrize("ends, eps", [("closed", 0.6), ("open", 0.2)])
+def test_eccentricity_above_the_verified_range_warns(ends, eps):
+    data = confined_rigid_rotor(ends=ends)
+    data["confinement"][0]["eccentricity"] = eps
+    with pytest.warns(RangeWarning, match="eccentricity"):
+        ro.problem_from_dict(data)
