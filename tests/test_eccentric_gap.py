@@ -198,9 +198,10 @@ def test_open_end_relief_is_the_concentric_pattern():
 
 def test_tangential_damping_is_twice_the_long_pi_film_damper_of_ross():
     """ROSS's SqueezeFilmDamper (geometry "end_seals": the long, sealed damper, pi film,
-    circular centred orbit) gives C = 12 pi mu L (R/c)^3 / ((2 + eps^2) (1 - eps^2)^{1/2}); the full 2 pi film
-    carries twice the tangential force: our C_yy at rest, inertia off, divided by the
-    library's finite-gap laminar factor 2 (1 + g)^2 / (2 + g), times L, is twice it (1e-12)."""
+    circular centred orbit) gives C = 12 pi mu L (R/c)^3 / ((2 + eps^2) (1 - eps^2)^{1/2});
+    the full 2 pi film carries twice the tangential force: our C_yy at rest, inertia off,
+    divided by the library's finite-gap laminar factor 2 (1 + g)^2 / (2 + g), times L, is
+    twice it (1e-12)."""
     ross = pytest.importorskip("ross")
     length, radius, clearance = 0.9 * 0.0254, 2.55 * 0.0254, 0.003 * 0.0254
     for eps in (0.2, 0.5):

@@ -180,3 +180,43 @@ def test_eccentricity_above_the_verified_range_warns(ends, eps):
     data["confinement"][0]["eccentricity"] = eps
     with pytest.warns(RangeWarning, match="eccentricity"):
         ro.problem_from_dict(data)
+
+
+@pytest.mark.slow
+def test_generated_c_of_an_eccentric_gap_equals_the_python_model(tmp_path):
+    """The eccentric gap's quadratures go into the generated C (real form): the system
+    matrices and the steady state's 2x2 totals and static force of the example program within
+    the codegen contract (1e-10 relative, tests/test_codegen.TOLERANCE) of the Python model."""
+    from rotor_opt import codegen
+    from test_codegen import TOLERANCE, dense, output_layout, relative, rotor_dict, run_example
+
+    if codegen.find_compiler() is None:
+        pytest.skip("no C compiler found")
+    data = rotor_dict()
+    data["confinement"][0].update(eccentricity=0.3, eccentricity_angle=-1.2)
+    problem_file = write_toml(data, tmp_path / "rotor.toml")
+    manifest = codegen.export(problem_file, tmp_path / "c",
+                              functions=("system_matrices", "steady_state"))
+    model = codegen.reference_model(ro.load_problem(problem_file))
+    c = run_example(tmp_path / "c")
+    speed, p = manifest.example_speed, manifest.nominal_parameters
+    python = model.matrices(speed, p)
+    for name in MATRIX_NAMES:
+        layout = output_layout(manifest, "system_matrices", name)
+        assert relative(dense(c["system_matrices"][name], layout),
+                        getattr(python, name)) <= TOLERANCE, name
+    reference = model.gap_function(speed=speed, p=p)
+    for name in ("fluid_matrix_C", "fluid_matrix_K", "fluid_static_force_total"):
+        layout = output_layout(manifest, "steady_state", name)
+        assert relative(dense(c["steady_state"][name], layout),
+                        np.array(reference[name])) <= TOLERANCE, name
+
+
+def test_an_equilibrium_at_the_bore_is_a_convergence_error(tmp_path, capsys):
+    """Supports of 1e3 N/m would let the rigid cylinder sag 2 mm into a 0.5 mm gap: exit 3
+    with one line naming the bore, no eccentricity >= 1 handed to the model."""
+    data = rigid_rotor("equilibrium", 0.0, 0.0, stiffness=1e3)
+    path = write_toml(data, tmp_path / "soft.toml")
+    assert main(["modes", str(path), "--coupling", "isothermal"]) == 3
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "reaches the bore" in err, err

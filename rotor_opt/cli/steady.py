@@ -68,3 +68,14 @@ def run(args):
               f"{f['direct_damping_Ns_m']:11.4e} {f['cross_damping_Ns_m']:11.4e} "
               f"{f['direct_stiffness_N_m']:11.4e} {f['cross_stiffness_N_m']:11.4e} "
               f"{f['kappa']:7.4f} {f['end_relief_mass']:6.3f}/{f['end_relief_damping']:.3f}")
+    for st in states:
+        f = st["fluid_coefficients"]
+        if "static_force_N" not in f:
+            continue
+        print(f"eccentric gap at {st['speed_rpm']:.0f} rpm (eps {min(f['eccentricity']):.4g}-"
+              f"{max(f['eccentricity']):.4g}; above: the isotropic parts), totals in x, y:")
+        for title, key in (("M kg", "mass_matrix_kg"), ("C N s/m", "damping_matrix_Ns_m"),
+                           ("K N/m", "stiffness_matrix_N_m")):
+            (a, b), (c, d) = f[key]
+            print(f"  {title:>8} [[{a:11.4e} {b:11.4e}] [{c:11.4e} {d:11.4e}]]")
+        print(f"  static force {f['static_force_N'][0]:.4e}, {f['static_force_N'][1]:.4e} N")

@@ -7,7 +7,7 @@ import json
 from ..matrices import MATRIX_NAMES
 from ..onset import RESIDUAL_TOLERANCE
 from ..thermal import RESIDUAL_TOLERANCE as GAP_RESIDUAL_TOLERANCE, RUNAWAY_TEMPERATURE
-from ..coupling import FLUID_OUTPUTS
+from ..coupling import ECCENTRIC_OUTPUTS, FLUID_OUTPUTS
 from .common import GAP_OUTPUTS, ONSET_CORE
 
 
@@ -18,6 +18,7 @@ FIELD_UNITS = {"clearance": "m", "damping": "N s/m", "stiffness": "N/m", "tilt_d
                 "polar_inertia": "kg m^2", "diametral_inertia": "kg m^2",
                 "ambient_temperature": "K", "ambient_pressure": "Pa",
                 "housing_heat_transfer_coefficient": "W/(m^2 K)", "internal_damping": "s",
+                "eccentricity": "-", "eccentricity_angle": "rad", "magnetic_pull": "N/m",
                 **{f"k{a}{b}": "N/m" for a in "xy" for b in "xy"},
                 **{f"c{a}{b}": "N s/m" for a in "xy" for b in "xy"}, "mxx": "kg", "myy": "kg"}
 
@@ -63,12 +64,18 @@ _GAP_DOC = {
     "fluid_kappa": ("-", "wall-law linearisation factor kappa (1 frozen, 3/2 laminar)"),
     "fluid_long_gap_M": ("kg", "the long-gap model's added mass over the confined length"),
     "fluid_long_gap_C": ("N s/m", "the long-gap model's damping over the confined length"),
+    "fluid_matrix_M": ("kg", "eccentric gap: 2x2 added mass in x, y over the confined length"),
+    "fluid_matrix_C": ("N s/m", "eccentric gap: 2x2 damping C + w G in x, y, confined length"),
+    "fluid_matrix_K": ("N/m", "eccentric gap: 2x2 stiffness K + w Cr in x, y, confined length"),
+    "fluid_static_force_total": ("N", "eccentric gap: static fluid force (x, y) on the rotor"),
+    "fluid_element_eccentricity": ("-", "eccentric gap: e / clearance of each confined element"),
+    "fluid_element_angle": ("rad", "eccentric gap: offset direction of each confined element"),
 }
 
 
 def dof_comment(manifest):
     """The layout header's description of the DOFs, for the model's form."""
-    n, h = manifest["n_nodes"], manifest["n_housings"]
+    n = manifest["n_nodes"]
     if manifest["form"] == "complex":
         lines = [" * Degrees of freedom (complex form: isotropic supports): node k has",
                  " * u_k = u_x + i u_y [m] at index 2k and psi_k = phi_y - i phi_x [rad] at 2k+1",
@@ -97,7 +104,10 @@ def _io_docs(model):
     system_out = {k: (_MATRIX_UNITS[k], text[k]) for k in MATRIX_NAMES}
     system_out["gap_residual"] = ("W", "thermal network residual at the state used (0 if none)")
     system_out["converged"] = ("0/1", gap_flag)
-    steady_out = {k: _GAP_DOC[k] for k in GAP_OUTPUTS + tuple(f"fluid_{k}" for k in FLUID_OUTPUTS)}
+    eccentric = ECCENTRIC_OUTPUTS if model.problem.confinements and \
+        model.problem.confinements[0].eccentric else ()
+    steady_out = {k: _GAP_DOC[k] for k in GAP_OUTPUTS + tuple(
+        f"fluid_{k}" for k in FLUID_OUTPUTS + eccentric)}
     steady_out["converged"] = ("0/1", f"1 if {gap_test} and {finite}, else 0 "
                                "(RotorModel.gap_state's test)")
     x_text = (f"unknowns (Im lambda [rad/s], Re v ({n}), Im v ({n}), speed [rad/s]); "

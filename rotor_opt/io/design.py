@@ -20,6 +20,8 @@ FIELD_KINDS = {
     **{c: "damping" for c in ("cxx", "cxy", "cyx", "cyy")}, "mxx": "mass", "myy": "mass",
     # the casing's cooling (thermal.housing_heat_transfer_coefficient): a fan, fins, a jacket
     "housing_heat_transfer_coefficient": "heat_transfer_coefficient",
+    # an eccentric gap's given offset (a tolerance, e.g. for [design.robust] or Monte Carlo)
+    "eccentricity": "dimensionless", "eccentricity_angle": "angle", "magnetic_pull": "stiffness",
 }
 
 
