@@ -127,14 +127,21 @@ def state_matrix(matrices):
     """The 2n x 2n first-order form [[0, I], [-M^-1 (K - i w Cr), -M^-1 (C - i w G)]]."""
     M = matrices.M
     n = M.shape[0]
-    # Standard form with M^-1 (M is symmetric positive definite for a meshed rotor).
-    factor = scipy.linalg.cho_factor(M)
+    # Standard form with M^-1: M is symmetric positive definite for a meshed rotor (Cholesky),
+    # except in the real form with an eccentric gap, whose added mass is not symmetric (LU;
+    # Cholesky would read one triangle only: 1e-5 wrong frequencies, docs/performance.md).
+    if np.array_equal(M, M.T):
+        factor = scipy.linalg.cho_factor(M)
+        solve = lambda b: scipy.linalg.cho_solve(factor, b)  # noqa: E731
+    else:
+        factor = scipy.linalg.lu_factor(M)
+        solve = lambda b: scipy.linalg.lu_solve(factor, b)  # noqa: E731
     dtype = complex if matrices.form == "complex" else float
     state = np.zeros((2 * n, 2 * n), dtype=np.result_type(dtype, matrices.damping(),
                                                             matrices.stiffness()))
     state[:n, n:] = np.eye(n)
-    state[n:, :n] = -scipy.linalg.cho_solve(factor, matrices.stiffness())
-    state[n:, n:] = -scipy.linalg.cho_solve(factor, matrices.damping())
+    state[n:, :n] = -solve(matrices.stiffness())
+    state[n:, n:] = -solve(matrices.damping())
     return state
 
 

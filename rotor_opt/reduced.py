@@ -83,9 +83,14 @@ def reduction_basis(structure, n_modes, extra=2):
     gyroscopic / damping / circulatory static corrections (module docstring, step 1)."""
     M, C, G, K, Cr = structure.stack()
     skew = None
+    mass_skew = None
     if structure.form == "real":  # cross-coupled supports: the undamped modes of K's symmetric
         skew = (K - K.T) / 2      # part, the skew part a force like the others
         K = (K + K.T) / 2
+        mass_skew = (M - M.T) / 2  # the same for an eccentric gap's added mass (not its
+        M = (M + M.T) / 2          # round-off at eps = 0: a noise direction in the basis)
+        if abs(mass_skew).max() <= 1e-12 * abs(M).max():
+            mass_skew = 0 * M
     n = M.shape[0]
     p = min(n - 1, n_modes + extra)
     if hasattr(M, "tocsc"):  # sparse, banded: shift-invert Lanczos and a sparse LU, O(n)
@@ -104,7 +109,7 @@ def reduction_basis(structure, n_modes, extra=2):
         shift = max(abs(w2[0]), 1e-4 * abs(w2[-1]), 1e-12)
         factor = scipy.linalg.cho_factor(K + shift * M)
         solve = lambda b: scipy.linalg.cho_solve(factor, b)  # noqa: E731
-    forces = (G, C, Cr) if skew is None else (G, C, Cr, skew)
+    forces = (G, C, Cr) if skew is None else (G, C, Cr, skew, mass_skew)
     columns = [phi] + [solve(np.asarray(A @ phi)) for A in forces if abs(A).max() > 0]
     return _orthonormal(np.hstack(columns))
 
@@ -416,12 +421,12 @@ def full_rqi_step(structure, speed, lam, X):
     if hasattr(structure.M, "tocsc"):
         from scipy.sparse.linalg import splu
 
-        Z = np.column_stack([splu((l * l * structure.M + l * D + Kc).tocsc()).solve(rhs[:, b])
-                             for b, l in enumerate(lam)])
+        Z = np.column_stack([splu((v * v * structure.M + v * D + Kc).tocsc()).solve(rhs[:, b])
+                             for b, v in enumerate(lam)])
     else:
         def pencil(shift):
-            l = shift[:, None, None]
-            return l * l * structure.M + l * D + Kc
+            v = shift[:, None, None]
+            return v * v * structure.M + v * D + Kc
         Z = _solve(pencil, lam, rhs)
     Z = Z / np.linalg.norm(Z, axis=0)
     P = np.array([_dense(Ai @ Z) for Ai in A])

@@ -220,3 +220,24 @@ def test_an_equilibrium_at_the_bore_is_a_convergence_error(tmp_path, capsys):
     assert main(["modes", str(path), "--coupling", "isothermal"]) == 3
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "reaches the bore" in err, err
+
+
+def test_modes_and_campbell_of_an_eccentric_gap():
+    """The eccentric gap's added mass is not symmetric: the dense eigenvalues (LU of M, not
+    Cholesky) make T(lambda) singular to round-off (smallest over largest singular value
+    below 1e-13; Cholesky, reading one triangle, left 7.5e-10 and 0.03 rad/s), and the reduced
+    Campbell (its basis with M's skew part) equals the dense one to 1e-7 (its verified error
+    estimate RTOL 1e-8, on the shipped motor_rotor_eccentric over 0-15000 rad/s)."""
+    import scipy.linalg
+
+    model = ro.build_model(ro.load_problem(ro.shipped_problem("motor_rotor_eccentric")))
+    matrices = model.matrices(1000.0)
+    for mode in ro.modal_analysis(model, 1000.0).modes[:4]:
+        values = scipy.linalg.svdvals(matrices.pencil(mode.eigenvalue))
+        assert values[-1] / values[0] < 1e-13
+    speeds = np.linspace(0.0, 15000.0, 16)
+    reduced = ro.campbell(model, speeds, n_modes=2, method="reduced")
+    dense = ro.campbell(model, speeds, n_modes=2, method="dense")
+    scale = np.abs(dense.frequencies).max()
+    assert np.abs(reduced.frequencies - dense.frequencies).max() < 1e-7 * scale
+    assert np.abs(reduced.decay_rates - dense.decay_rates).max() < 1e-7 * scale
