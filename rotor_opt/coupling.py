@@ -272,12 +272,14 @@ def eccentric_terms(gap, speed, elements, per_element, long_gap, relief, layout,
     """The anisotropic part of an eccentric gap's fluid terms on the real layout, and the
     static force (docs/fluid-forces-derivation.md sec. 12).
 
-    Element k at eccentricity eps[k], angle[k] gets the long-gap eccentric coefficients less
-    the concentric ones (rotor_opt.eccentric: zero to round-off at eps = 0), relieved by its
-    open-end factors (end_relieved) and rotated to its angle; lumped half to each node's x, y.
+    Element k at eccentricity eps[k], angle[k] gets the long-gap eccentric coefficients in the
+    model's representation (eccentric.dynamic_coefficients) less the concentric ones (zero to
+    round-off at eps = 0), relieved by its open-end factors (end_relieved) and rotated to its
+    angle; lumped half to each node's x, y.
     Returns ({M, C, K: n_dof matrices, static_force: n_dof vector}, [2x2 totals of M, C, K
     over the gap, the concentric part included; the total static force])."""
-    from .eccentric import concentric_matrices, eccentric_coefficients, end_relieved, rotated
+    from .eccentric import (concentric_matrices, dynamic_coefficients, eccentric_coefficients,
+                            end_relieved, rotated)
 
     concentric = concentric_matrices(long_gap, speed)
     real = Assembler(layout.n_dof)
@@ -285,9 +287,9 @@ def eccentric_terms(gap, speed, elements, per_element, long_gap, relief, layout,
     totals = {k: ca.SX.zeros(2, 2) for k in ("M", "C", "K")}
     total_force = ca.SX.zeros(2)
     for k, element in enumerate(elements):
-        base = eccentric_coefficients(eps[k], gap.radius, gap.clearance, gap_symbols["density"],
-                                      gap_symbols["viscosity"], speed, gap_symbols["friction"],
-                                      gap_symbols["reynolds"])
+        base = dynamic_coefficients(eccentric_coefficients(
+            eps[k], gap.radius, gap.clearance, gap_symbols["density"], gap_symbols["viscosity"],
+            speed, gap_symbols["friction"], gap_symbols["reynolds"]))
         increment = {name: base[name] - concentric[name] for name in ("M", "C", "K")}
         increment["F0"] = base["F0"]
         local = rotated(end_relieved(increment, *relief[k]), angle[k])

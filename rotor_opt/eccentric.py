@@ -130,7 +130,29 @@ def eccentric_coefficients(eccentricity, radius, clearance, density, viscosity, 
             columns[name].append(ca.vertcat(-fx, -fy))
     result = {name: ca.horzcat(*cols) for name, cols in columns.items()}
     result["F0"] = ca.vertcat(*static)
+    # |lambda| >> beta: friction and the mean-flow relaxation drop out, u1 -> lambda u_inf
+    # with u_inf = (b - <b/h0> / <1/h0>) / h0: the frictionless (potential-flow) added mass,
+    # symmetric (sec. 12.3)
+    mean = integral(1 / h0)
+    frictionless = []
+    for h1_integral in (-sin, cos):
+        b = -r * h1_integral
+        g = -rho * r * (b - integral(b / h0) / mean) / h0
+        frictionless.append(ca.vertcat(-r * integral(g * sin), r * integral(g * cos)))
+    result["M_inf"] = ca.horzcat(*frictionless)
     return result
+
+
+def dynamic_coefficients(coefficients, speed=None):
+    """The M, C, K the rotor model uses (sec. 12.3): the Taylor K and C (exact in value and
+    slope at whirl 0; K = -dF0/dx) with the frictionless added mass M_inf (the exact limit
+    for |lambda| >> beta, symmetric) in place of the Taylor M. The Taylor M is not symmetric:
+    its skew part, a circulatory force growing with the frequency squared, destabilises the
+    shaft's high modes (1e5-1e7 rad/s) far beyond the friction rate where the expansion holds.
+    Against the exact impedance at the paper's point, eps = 0.3: 3.8e-3 over |whirl| <= 700
+    rad/s (Taylor 4.5e-4), 3e-2 to 1500. eps = 0: M = M_inf = m_a I. (`speed` unused.)"""
+    return {"M": coefficients["M_inf"], "C": coefficients["C"], "K": coefficients["K"],
+            "F0": coefficients["F0"]}
 
 
 def rotated(coefficients, angle):
@@ -139,7 +161,7 @@ def rotated(coefficients, angle):
     c, s = ca.cos(angle), ca.sin(angle)
     rotation = ca.vertcat(ca.horzcat(c, -s), ca.horzcat(s, c))
     result = {k: ca.mtimes([rotation, v, rotation.T]) for k, v in coefficients.items()
-              if k != "F0"}
+              if k != "F0"}  # M, C, K (and M_inf)
     result["F0"] = ca.mtimes(rotation, coefficients["F0"])
     return result
 

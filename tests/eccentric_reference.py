@@ -126,9 +126,11 @@ class BulkFlowFD:
         return -self.r * self.step * np.array([np.sum(p * np.cos(self.theta)),
                                                np.sum(p * np.sin(self.theta))])
 
-    def coefficients(self, x, y):
+    def coefficients(self, x, y, impedance_at=None):
         """(F0, K, C, M) at the displacement (x, y): F0 from the steady state, K, C, M as the
-        Taylor coefficients of the impedance from central differences of the residual."""
+        Taylor coefficients of the impedance from central differences of the residual. With
+        `impedance_at` a list of complex lambda: the exact impedances Z(lambda) (2x2, F1 = -Z
+        x1) from (J_q + lambda J_qt) q1 = -(J_h + lambda J_ht) h1 instead."""
         n = self.n
         q0 = self.steady(x, y)
         h = self.film(x, y)
@@ -146,6 +148,16 @@ class BulkFlowFD:
         Jht = self._jacobian(lambda H: self.residual(rep(q0, H.shape[1]), 0 * H,
                                                      rep(h, H.shape[1]), H),
                              zero, self.delta * self.w)
+        if impedance_at is not None:
+            result = []
+            for lam in impedance_at:
+                Z = np.zeros((2, 2), dtype=complex)
+                for col, trig in enumerate((np.cos, np.sin)):
+                    h1 = -np.concatenate([trig(self.half), trig(self.theta)])
+                    q1 = np.linalg.solve(Jq + lam * Jqt, -(Jh + lam * Jht) @ h1)
+                    Z[:, col] = -self.force(q1[n:])
+                result.append(Z)
+            return result
         inverse = np.linalg.inv(Jq)
         Z = np.zeros((3, 2, 2))
         for col, trig in enumerate((np.cos, np.sin)):

@@ -9,8 +9,8 @@ import pytest
 
 import eccentric_reference
 from rotor_opt import air, friction
-from rotor_opt.eccentric import (concentric_matrices, eccentric_coefficients, end_relieved,
-                                 rotated)
+from rotor_opt.eccentric import (concentric_matrices, dynamic_coefficients,
+                                 eccentric_coefficients, end_relieved, rotated)
 from rotor_opt.fluid import annulus_coefficients
 
 RADIUS, CLEARANCE = 0.020, 0.5e-3
@@ -215,3 +215,52 @@ def test_tangential_damping_is_twice_the_long_pi_film_damper_of_ross():
                                       nodes=64, inertia=False)
         c_yy = float(ours["C"][1, 1]) / (2 * (1 + g) ** 2 / (2 + g)) * length
         assert c_yy == pytest.approx(2 * damper.cxx[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("eps", [0.3, 0.5])
+def test_frictionless_mass_is_the_high_frequency_limit(eps):
+    """M_inf, the model's added mass, is the |lambda| >> beta limit Z(lambda) / lambda^2 of the
+    exact impedance of the nonlinear finite-difference bulk flow (tests/eccentric_reference.py,
+    128 cells; lambda = 1e7 i and 2e7 i rad/s combined to cancel the 1/lambda term: error
+    (beta / lambda)^2 ~ 1e-7, and the grid's 1e-6), to 1e-5 of its largest entry. It is the
+    thin annulus's potential-flow added mass, diagonal: M_xx = rho r^3 / delta I_s, M_yy = rho
+    r^3 / delta (I1 / eps - I1^2 / I0), I0 = 2 pi / sqrt(1 - eps^2), I1 = (I0 - 2 pi) / eps,
+    I_s = 2 pi (1 - sqrt(1 - eps^2)) / eps^2 (own integration; m_a I at eps = 0), to 1e-12."""
+    state = STATES["turbulent (paper, 100 krpm, 440 K)"]
+    rho, mu, speed, f, re = state
+    result = coefficients(eps, state)
+    shear = eccentric_reference.Shear(RADIUS, CLEARANCE, rho, mu, speed, f, re)
+    fd = eccentric_reference.BulkFlowFD(RADIUS, CLEARANCE, rho, speed, shear, 128)
+    big = 1e7j
+    Z1, Z2 = fd.coefficients(eps * CLEARANCE, 0.0, impedance_at=[big, 2 * big])
+    limit = (2 * Z2 / (2 * big) ** 2 - Z1 / big ** 2).real
+    assert relative(result["M_inf"], limit) < 1e-5
+    i0 = 2 * math.pi / math.sqrt(1 - eps ** 2)
+    i1 = (i0 - 2 * math.pi) / eps
+    scale = rho * RADIUS ** 3 / CLEARANCE
+    closed = np.diag([scale * 2 * math.pi * (1 - math.sqrt(1 - eps ** 2)) / eps ** 2,
+                      scale * (i1 / eps - i1 ** 2 / i0)])
+    assert relative(result["M_inf"], closed) < 1e-12
+    # the Taylor mass is not symmetric, the model's is
+    assert abs(result["M"][0, 1] - result["M"][1, 0]) > 0.1 * abs(result["M"][0, 1])
+
+
+def test_the_model_impedance_against_the_exact_one():
+    """The model's K + i W C - W^2 M_inf against the exact impedance of the finite-difference
+    bulk flow (64 cells) at eps = 0.3, |W| <= 700 rad/s (paper point): within the neglected
+    term W^2 |M - M_inf| (5.6e-3 of the largest entry) plus the Taylor quadratic's own
+    truncation (4.5e-4, bounded by 1e-3); measured 3.8e-3."""
+    state = STATES["turbulent (paper, 100 krpm, 440 K)"]
+    rho, mu, speed, f, re = state
+    result = coefficients(0.3, state)
+    model = {k: np.array(v, dtype=float) for k, v in dynamic_coefficients(
+        eccentric_coefficients(0.3, RADIUS, CLEARANCE, *state)).items()}
+    shear = eccentric_reference.Shear(RADIUS, CLEARANCE, rho, mu, speed, f, re)
+    fd = eccentric_reference.BulkFlowFD(RADIUS, CLEARANCE, rho, speed, shear, 64)
+    whirls = np.linspace(-700.0, 700.0, 9)
+    exact = fd.coefficients(0.3 * CLEARANCE, 0.0, impedance_at=[1j * w for w in whirls])
+    scale = max(np.abs(Z).max() for Z in exact)
+    bound = 700.0 ** 2 * np.abs(result["M"] - result["M_inf"]).max() / scale + 1e-3
+    worst = max(np.abs(model["K"] + 1j * w * model["C"] - w ** 2 * model["M"] - Z).max()
+                for w, Z in zip(whirls, exact)) / scale
+    assert worst < bound

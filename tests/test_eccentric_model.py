@@ -14,7 +14,7 @@ import rotor_opt as ro
 from rotor_opt.assembly import DofLayout
 from rotor_opt.catalog import confined_rigid_rotor
 from rotor_opt.cli import main
-from rotor_opt.eccentric import eccentric_coefficients, rotated
+from rotor_opt.eccentric import dynamic_coefficients, eccentric_coefficients, rotated
 from rotor_opt.matrices import MATRIX_NAMES
 from rotor_opt.warnings import RangeWarning
 from test_codegen import write_toml
@@ -100,7 +100,8 @@ def test_static_equilibrium_at_speed_is_the_hand_calculation():
 
 def test_steady_json_gives_the_eccentric_totals(tmp_path, capsys):
     """`steady --json` of a rigid rotor at eps = 0.3 (closed ends, 4 equal elements): the 2x2
-    matrices and the static force are the per-length coefficients times the length (1e-12),
+    matrices and the static force are the per-length coefficients (the model's: Taylor K, C
+    and the frictionless mass, eccentric.dynamic_coefficients) times the length (1e-12),
     the scalar keys their isotropic parts, and the model's matrices hold them (sum over the
     nodes' x, y blocks of M, C + w G, K + w Cr, the structure removed)."""
     data = rigid_rotor(0.3, 0.0, 3000.0)
@@ -110,9 +111,9 @@ def test_steady_json_gives_the_eccentric_totals(tmp_path, capsys):
     coefficients = json.loads(capsys.readouterr().out)["fluid_coefficients"]
     model = ro.build_model(ro.load_problem(path), coupling="isothermal")
     state = model.gap_state(3000.0)
-    base = rotated(eccentric_coefficients(
+    base = rotated(dynamic_coefficients(eccentric_coefficients(
         0.3, 0.02, 5e-4, state["air_density"], state["air_viscosity"], 3000.0,
-        state["friction_coefficient"], state["reynolds"]), -math.pi / 2)
+        state["friction_coefficient"], state["reynolds"])), -math.pi / 2)
     for key, name in (("mass_matrix_kg", "M"), ("damping_matrix_Ns_m", "C"),
                       ("stiffness_matrix_N_m", "K")):
         expected = np.array(base[name]) * 0.04
@@ -223,11 +224,12 @@ def test_an_equilibrium_at_the_bore_is_a_convergence_error(tmp_path, capsys):
 
 
 def test_modes_and_campbell_of_an_eccentric_gap():
-    """The eccentric gap's added mass is not symmetric: the dense eigenvalues (LU of M, not
-    Cholesky) make T(lambda) singular to round-off (smallest over largest singular value
-    below 1e-13; Cholesky, reading one triangle, left 7.5e-10 and 0.03 rad/s), and the reduced
-    Campbell (its basis with M's skew part) equals the dense one to 1e-7 (its verified error
-    estimate RTOL 1e-8, on the shipped motor_rotor_eccentric over 0-15000 rad/s)."""
+    """The eccentric model's M is symmetric only to round-off (the dense solve takes LU; with
+    the non-symmetric Taylor mass Cholesky, reading one triangle, had left 7.5e-10 and
+    0.03 rad/s): the dense eigenvalues make T(lambda) singular to round-off (smallest over
+    largest singular value below 1e-13), and the reduced Campbell (its basis with M's skew
+    part) equals the dense one to 1e-7 (its verified error estimate RTOL 1e-8, on the shipped
+    motor_rotor_eccentric over 0-15000 rad/s)."""
     import scipy.linalg
 
     model = ro.build_model(ro.load_problem(ro.shipped_problem("motor_rotor_eccentric")))
@@ -241,3 +243,39 @@ def test_modes_and_campbell_of_an_eccentric_gap():
     scale = np.abs(dense.frequencies).max()
     assert np.abs(reduced.frequencies - dense.frequencies).max() < 1e-7 * scale
     assert np.abs(reduced.decay_rates - dense.decay_rates).max() < 1e-7 * scale
+
+
+def test_the_shaft_modes_stay_stable_in_an_eccentric_gap():
+    """The model's added mass is the symmetric frictionless one (eccentric.dynamic_coefficients):
+    the shaft's high modes (above 1e5 rad/s, where the low-frequency expansion has no meaning)
+    keep the negative decay rates of the concentric rotor at 1000 rad/s and 60 000 rpm. With
+    the non-symmetric Taylor mass they grew at +19 and +70 1/s (a circulatory force ~ W^2)."""
+    from rotor_opt.modal import eigenvalues
+
+    model = ro.build_model(ro.load_problem(ro.shipped_problem("motor_rotor_eccentric")),
+                           coupling="isothermal")
+    for speed in (1000.0, ro.rad_s(60000)):
+        values = eigenvalues(model.matrices(speed))
+        assert values[np.abs(values.imag) > 1e5].real.max() < 0
+
+
+def test_onset_gradient_with_respect_to_the_eccentricity():
+    """d onset / d eps of the rigid rotor in a long gap at eps = 0.3 (isothermal), from the
+    implicit eigenpair (what the design NLPs use), against a central difference of the
+    bisection with step 0.02 eps (the bisection's root noise ~1e-4 rad/s gives 3e-5 of the
+    slope; truncation: steps 0.01 and 0.02 differ by 1e-4): to 1e-3. More eccentric, earlier
+    onset (measured -521 rad/s per unit eps at 2276 rad/s)."""
+    data = confined_rigid_rotor()
+    data["confinement"][0]["eccentricity"] = 0.3
+    model = ro.build_model(ro.problem_from_dict(data), ["gap.eccentricity"],
+                           coupling="isothermal")
+    result = ro.stability_map(model, np.linspace(0.0, 8000.0, 41), implicit=True).cases[0]
+    onset = result.implicit
+    nominal, w = model.parameter_vector(), onset.speed_rad_s
+
+    def bisection(p):
+        return ro.onset_speed_bisection(model, 0.9 * w, 1.1 * w, p).speed_rad_s
+    step = 0.02 * nominal
+    expected = (bisection(nominal + step) - bisection(nominal - step)) / (2 * step[0])
+    assert onset.gradient[0] == pytest.approx(expected, rel=1e-3)
+    assert onset.gradient[0] < 0
