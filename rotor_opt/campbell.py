@@ -19,7 +19,7 @@ import numpy as np
 from .modal import eigen_solve, modes_from_eigen, orbit_whirls
 from .model import matrices_over
 from .matrices import Matrices
-from .reduced import MIN_MAC, ReductionFailed, branches, full_rqi_step
+from .reduced import MIN_MAC, ReductionFailed, branches, full_rqi_step, full_solver
 from .numerics import illinois
 from .tracking import assign, mac
 
@@ -165,18 +165,20 @@ def _campbell_reduced(model, speeds, n_modes, parameters, critical):
     frequencies = np.abs(found.eigenvalues.imag)
     crossings = ()
     if critical:
+        shared = full_solver(structures[0]) if len(structures) == 1 else None
+
         def evaluate(b, s, w):  # the branch's eigenvalue at w, started from the grid at s, s+1
             t = (w - speeds[s]) / (speeds[s + 1] - speeds[s])
             guess = (1 - t) * found.vectors[s, :, b] + t * found.vectors[s + 1, :, b]
             lam = (1 - t) * found.eigenvalues[s, b] + t * found.eigenvalues[s + 1, b]
-            structure = structures[0] if len(structures) == 1 else \
-                structures_over(model, [w], parameters)[0]
+            structure, solver = (structures[0], shared) if len(structures) == 1 else \
+                (structures_over(model, [w], parameters)[0], None)
             x = guess[:, None] / np.linalg.norm(guess)
             # RQI converges cubically on the complex-symmetric model (a step that moved lambda
             # by < 1e-4 leaves ~1e-12), quadratically one-sided on the general one (< 1e-6)
             enough = 1e-4 if model.form == "complex" else 1e-6
             for _ in range(3 if model.form == "complex" else 5):
-                value, x = full_rqi_step(structure, w, np.array([lam]), x)
+                value, x = full_rqi_step(structure, w, np.array([lam]), x, solver)
                 moved, lam = abs(value[0] - lam), value[0]
                 if moved <= enough * abs(lam):
                     break

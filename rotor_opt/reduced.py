@@ -47,6 +47,7 @@ STRIDE = 6  # speeds continued in sequence; those between are solved in one batc
 MARGIN = 1  # branches followed per whirl beyond those asked for (jump detection)
 MAX_MOVE = 0.3  # largest corrector move, as a fraction of the distance to the next prediction
 MAX_SUBSTEPS = 64  # finest subdivision of a grid step that failed the checks
+CHUNK = 32  # columns whose pencils are built and factorised at once (_solve)
 SVD_DROP = 1e-10  # basis directions below this fraction of the largest singular value
 
 
@@ -158,11 +159,24 @@ def _pencil(Q, lam, speed, form="complex"):
     sigma = _sigma(speed, form)
     coefficients = np.stack([lam * lam, lam, sigma * lam, ones, sigma * ones], 1)
     m = Q.shape[-1]
-    if Q.ndim == 3:
+    if Q.ndim == 3 and not np.iscomplexobj(Q):
+        # Real and imaginary parts by two real products: 4 x faster than the complex product
+        # (which first converts Q to complex) at 520 columns of m = 40 (measured).
+        flat = Q.reshape(5, -1)
+        T = np.empty((len(lam), flat.shape[1]), dtype=complex)
+        np.matmul(coefficients.real, flat, out=T.real)
+        np.matmul(coefficients.imag, flat, out=T.imag)
+    elif Q.ndim == 3:
         T = coefficients @ Q.reshape(5, -1)
     else:
         T = np.einsum("nk,nkx->nx", coefficients, Q.reshape(len(lam), 5, -1))
     return T.reshape(len(lam), m, m)
+
+
+def _pencil_of(columns, lam, form):
+    """_pencil of (Q, speed) as _columns returns them."""
+    Q, speed = columns
+    return _pencil(Q, lam, speed, form)
 
 
 def _rayleigh(P, Y, speed, guess, form="complex"):
@@ -179,12 +193,22 @@ def _rayleigh(P, Y, speed, guess, form="complex"):
 
 
 def _solve(pencil, lam, rhs):
-    """Columns of T(lambda_j)^-1 rhs_j; a shift that hits an eigenvalue to the last digit makes
-    T exactly singular, and is moved by a relative 1e-12 (harmless for inverse iteration)."""
-    try:
-        return np.linalg.solve(pencil(lam), rhs.T[:, :, None])[:, :, 0].T
-    except np.linalg.LinAlgError:
-        return np.linalg.solve(pencil(lam * (1 + 1e-12)), rhs.T[:, :, None])[:, :, 0].T
+    """Columns of T(lambda_j)^-1 rhs_j, pencil(columns, shifts) -> T of those columns (a
+    slice); a shift that hits an eigenvalue to the last digit makes T exactly singular, and is
+    moved by a relative 1e-12 (harmless for inverse iteration). In chunks of CHUNK columns:
+    the pencils of a whole batch (520 x 40 x 40 complex, 13 MB) are freshly mapped memory on
+    every call, and building and factorising them chunk by chunk in cache took half the time
+    (measured on the general disc rotor of bench_ross)."""
+    out = np.empty(rhs.shape, dtype=complex)
+    for start in range(0, len(lam), CHUNK):
+        columns = slice(start, start + CHUNK)
+        b = rhs[:, columns].T[:, :, None]
+        try:
+            x = np.linalg.solve(pencil(columns, lam[columns]), b)
+        except np.linalg.LinAlgError:
+            x = np.linalg.solve(pencil(columns, lam[columns] * (1 + 1e-12)), b)
+        out[:, columns] = x[:, :, 0].T
+    return out
 
 
 def _rqi(Q, speed, lam, Y, previous=None, form="complex"):
@@ -196,23 +220,40 @@ def _rqi(Q, speed, lam, Y, previous=None, form="complex"):
         return _rqi_steps(Q, speed, lam, Y, previous, form)
 
 
+def _columns(Q, speed, index):
+    """Q and speed restricted to the columns `index` (both may be shared by all columns)."""
+    return (Q[index] if Q.ndim == 4 else Q), (speed[index] if np.ndim(speed) else speed)
+
+
 def _rqi_steps(Q, speed, lam, Y, previous, form):
     P = _apply(Q, Y)
     lam = _rayleigh(P, Y, speed, lam, form)
     converged = np.zeros(lam.shape, dtype=bool)
-    sigma = _sigma(speed, form)
+    Y = Y.astype(complex)  # a copy
+    # The columns still iterating: a column that converged keeps its value (a second step
+    # would cost one more LU factorisation for a change below the convergence test's).
+    active = np.arange(len(lam))
+    Qa, sa, Pa = Q, speed, P
     for _ in range(MAX_STEPS):
-        rhs = 2 * lam * P[0] + P[1] + sigma * P[2]
-        Y = _solve(lambda shift: _pencil(Q, shift, speed, form), lam, rhs)
+        la = lam[active]
+        sigma = _sigma(sa, form)
+        rhs = 2 * la * Pa[0] + Pa[1] + sigma * Pa[2]
+        Ya = _solve(lambda columns, shift: _pencil_of(_columns(Qa, sa, columns), shift, form),
+                    la, rhs)
         if previous is not None:  # continuous phase, for the interpolation between speeds
-            Y = Y * (np.sum(previous * Y.conj(), axis=0) / np.sum(np.abs(Y) ** 2, axis=0))
-        Y = Y / np.linalg.norm(Y, axis=0)
-        P = _apply(Q, Y)
-        new = _rayleigh(P, Y, speed, lam, form)
-        converged = np.abs(new - lam) <= STEP_TOL * np.abs(new)
-        lam = new
-        if converged.all():
+            before = previous[:, active]
+            Ya = Ya * (np.sum(before * Ya.conj(), axis=0) / np.sum(np.abs(Ya) ** 2, axis=0))
+        Ya = Ya / np.linalg.norm(Ya, axis=0)
+        Pa = _apply(Qa, Ya)
+        new = _rayleigh(Pa, Ya, sa, la, form)
+        done = np.abs(new - la) <= STEP_TOL * np.abs(new)
+        lam[active], Y[:, active], converged[active] = new, Ya, done
+        if done.all():
             break
+        keep = ~done
+        active = active[keep]
+        Qa, sa = _columns(Q, speed, active)
+        Pa = Pa[:, :, keep]
     return lam, Y, converged
 
 
@@ -220,7 +261,9 @@ def _dense_reduced_eig(Q, speed, form="complex"):
     m = Q.shape[-1]
     Mi = np.linalg.inv(Q[0])
     sigma = _sigma(speed, form)
-    state = np.zeros((2 * m, 2 * m), dtype=complex)
+    # The real form's state matrix is real: a real eigen solve, 2.6 x faster than a complex
+    # one at 2 m = 80 (measured), its eigenvalues in conjugate pairs.
+    state = np.zeros((2 * m, 2 * m), dtype=complex if form == "complex" else float)
     state[:m, m:] = np.eye(m)
     state[m:, :m] = -Mi @ (Q[3] + sigma * Q[4])
     state[m:, m:] = -Mi @ (Q[1] + sigma * Q[2])
@@ -303,12 +346,9 @@ def _continue(reduced, speeds, n_modes):
             solved[t] = True
     between = np.flatnonzero(~solved)
     if len(between):
-        nodes = np.flatnonzero(solved)
-        upper = np.searchsorted(nodes, between)
-        below, above = nodes[upper - 1], nodes[upper]
-        t = ((speeds[between] - speeds[below]) / (speeds[above] - speeds[below]))[:, None]
-        guess_lam = (1 - t) * lams[below] + t * lams[above]  # (N, B)
-        guess_Y = (1 - t[:, None]) * Ys[below] + t[:, None] * Ys[above]  # (N, m, B)
+        weights, used = _interpolation(speeds, np.flatnonzero(solved), between)
+        guess_lam = np.einsum("nj,njb->nb", weights, lams[used])  # (N, B)
+        guess_Y = np.einsum("nj,njmb->nmb", weights, Ys[used])  # (N, m, B)
         guess_Y = np.moveaxis(guess_Y, 0, 1).reshape(guess_Y.shape[1], -1)  # (m, N*B)
         guess_Y = guess_Y / np.linalg.norm(guess_Y, axis=0)
         column_speed = np.repeat(speeds[between], B)
@@ -322,6 +362,25 @@ def _continue(reduced, speeds, n_modes):
         for s in between[~ok]:
             _step(reduced, speeds, lams, Ys, s, max(s - 2, 0), s - 1, whirls, fallback=True)
     return lams, Ys, whirls
+
+
+def _interpolation(speeds, nodes, between):
+    """Lagrange weights (N, 4) and node indices (N, 4) of the cubic through the two solved
+    speeds on either side of each speed `between` (fewer at the ends of the grid: a quadratic;
+    unused nodes have weight 0). Its error is O(h^4) against the linear interpolation's O(h^2):
+    on the general disc rotor of bench_ross it puts the starting Rayleigh value of nearly every
+    column within the convergence test of one RQI step (docs/performance.md)."""
+    upper = np.searchsorted(nodes, between)
+    index = upper[:, None] + np.arange(-2, 2)[None, :]  # (N, 4) into nodes
+    valid = (index >= 0) & (index < len(nodes))
+    used = nodes[np.clip(index, 0, len(nodes) - 1)]
+    x, at = speeds[used], speeds[between][:, None]
+    weights = valid.astype(float)
+    for k in range(4):  # weight_j = prod over the other valid k of (w - w_k) / (w_j - w_k)
+        other = valid[:, k:k + 1] & valid & (np.arange(4) != k)[None, :]
+        factor = (at - x[:, k:k + 1]) / np.where(other, x - x[:, k:k + 1], 1.0)
+        weights = weights * np.where(other, factor, 1.0)
+    return weights, used
 
 
 def _step(reduced, speeds, lams, Ys, s, before, last, whirls, fallback=False):
@@ -406,22 +465,33 @@ def _continuous(lam, Y, previous, whirls, guess):
     return ok if ok.ndim else bool(ok)
 
 
-def full_rqi_step(structure, speed, lam, X):
-    """One RQI step on the full model for the columns of X (n, B): (lambda, corrected X)."""
+def full_solver(structure):
+    """What full_rqi_step solves with: a rotor_opt.banded.BandedPencil of a dense structure
+    whose renumbered band is narrow, else None (dense or sparse LU)."""
+    from .banded import banded_pencil
+
+    return None if structure.sparse else banded_pencil(structure)
+
+
+def full_rqi_step(structure, speed, lam, X, solver=None):
+    """One RQI step on the full model for the columns of X (n, B): (lambda, corrected X);
+    `solver` from full_solver(structure) (banded LU), else dense or sparse LU."""
     A, form = structure.stack(), structure.form
     P = np.array([_dense(Ai @ X) for Ai in A])
     lam = _rayleigh(P, X, speed, lam, form)
     D, Kc = structure.damping(speed), structure.stiffness(speed)
     rhs = 2 * lam * P[0] + P[1] + _sigma(speed, form) * P[2]
-    if hasattr(structure.M, "tocsc"):
+    if solver is not None:
+        Z = solver.solve(lam, speed, rhs)
+    elif hasattr(structure.M, "tocsc"):
         from scipy.sparse.linalg import splu
 
-        Z = np.column_stack([splu((l * l * structure.M + l * D + Kc).tocsc()).solve(rhs[:, b])
-                             for b, l in enumerate(lam)])
+        Z = np.column_stack([splu((v * v * structure.M + v * D + Kc).tocsc()).solve(rhs[:, b])
+                             for b, v in enumerate(lam)])
     else:
-        def pencil(shift):
-            l = shift[:, None, None]
-            return l * l * structure.M + l * D + Kc
+        def pencil(columns, shift):
+            v = shift[:, None, None]
+            return v * v * structure.M + v * D + Kc
         Z = _solve(pencil, lam, rhs)
     Z = Z / np.linalg.norm(Z, axis=0)
     P = np.array([_dense(Ai @ Z) for Ai in A])
@@ -448,6 +518,9 @@ def branches(structures, speeds, n_modes, rtol=RTOL) -> Branches:
     if len(structures) > 1:  # speed-dependent matrices: the modes at the top speed join
         W = _orthonormal(reduction_basis(structures[-1], followed, extra), keep=W)
     checks = sorted({0, len(speeds) // 2, len(speeds) - 1})
+    solvers = {}  # per check speed (one shared by all for speed-free matrices)
+    if len(structures) == 1:
+        solvers = dict.fromkeys(checks, full_solver(structures[0]))
     for rounds in range(MAX_ROUNDS + 1):
         reduced = _Reduced(W, structures)
         lams, Ys, whirls = _continue(reduced, speeds, n_modes)
@@ -457,7 +530,9 @@ def branches(structures, speeds, n_modes, rtol=RTOL) -> Branches:
         worst, new = 0.0, []
         for s in checks:
             structure = structures[s if len(structures) > 1 else 0]
-            corrected, Z = full_rqi_step(structure, speeds[s], lams[s], W @ Ys[s])
+            if s not in solvers:
+                solvers[s] = full_solver(structure)
+            corrected, Z = full_rqi_step(structure, speeds[s], lams[s], W @ Ys[s], solvers[s])
             error = np.abs(corrected - lams[s]) / np.abs(corrected)
             worst = max(worst, float(np.max(error)))
             bad = error > rtol
