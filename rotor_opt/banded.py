@@ -72,9 +72,21 @@ def banded_pencil(structure):
     stack = np.array([np.asarray(A) for A in structure.stack()])
     pattern = np.any(stack != 0, axis=0)
     pattern |= pattern.T
-    permutation = reverse_cuthill_mckee(scipy.sparse.csr_matrix(pattern), symmetric_mode=True)
-    i, j = np.nonzero(pattern[np.ix_(permutation, permutation)])
-    lower = int(np.max(np.abs(i - j))) if len(i) else 0
-    if 3 * lower + 1 > MAX_BAND_FRACTION * len(pattern):
+    n = len(pattern)
+    # No numbering gives fewer than half a row's off-diagonal entries on either side.
+    widest_row = int(pattern.sum(axis=1).max()) if n else 0
+    if 3 * (widest_row // 2) + 1 > MAX_BAND_FRACTION * n:
+        return None
+    permutation = np.arange(n)  # the natural numbering where its band is narrow already
+    if 3 * _bandwidth(pattern) + 1 > MAX_BAND_FRACTION * n:
+        permutation = reverse_cuthill_mckee(scipy.sparse.csr_matrix(pattern),
+                                            symmetric_mode=True)
+    lower = _bandwidth(pattern[np.ix_(permutation, permutation)])
+    if 3 * lower + 1 > MAX_BAND_FRACTION * n:
         return None
     return BandedPencil(stack, structure.form, permutation, lower)
+
+
+def _bandwidth(pattern):
+    i, j = np.nonzero(pattern)
+    return int(np.max(np.abs(i - j))) if len(i) else 0

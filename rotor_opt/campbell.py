@@ -161,12 +161,12 @@ def structures_over(model, speeds, parameters=None):
 
 def _campbell_reduced(model, speeds, n_modes, parameters, critical):
     structures = structures_over(model, speeds, parameters)
-    found = branches(structures, speeds, n_modes)
+    # the banded full-model solver of speed-free matrices: the checks and the critical speeds
+    shared = full_solver(structures[0]) if len(structures) == 1 else None
+    found = branches(structures, speeds, n_modes, solver=shared)
     frequencies = np.abs(found.eigenvalues.imag)
     crossings = ()
     if critical:
-        shared = full_solver(structures[0]) if len(structures) == 1 else None
-
         def evaluate(b, s, w):  # the branch's eigenvalue at w, started from the grid at s, s+1
             t = (w - speeds[s]) / (speeds[s + 1] - speeds[s])
             guess = (1 - t) * found.vectors[s, :, b] + t * found.vectors[s + 1, :, b]

@@ -47,7 +47,7 @@ STRIDE = 6  # speeds continued in sequence; those between are solved in one batc
 MARGIN = 1  # branches followed per whirl beyond those asked for (jump detection)
 MAX_MOVE = 0.3  # largest corrector move, as a fraction of the distance to the next prediction
 MAX_SUBSTEPS = 64  # finest subdivision of a grid step that failed the checks
-CHUNK = 32  # columns whose pencils are built and factorised at once (_solve)
+CHUNK_BYTES = 2 ** 19  # pencils built and factorised at once (_solve): ~ the L2 cache
 SVD_DROP = 1e-10  # basis directions below this fraction of the largest singular value
 
 
@@ -144,6 +144,12 @@ class _Reduced:
 
 def _apply(Q, Y):
     """[M, C, G, K, Cr] @ y for each column y of Y: (5, m, N)."""
+    if Q.ndim == 3 and np.iscomplexobj(Y) and not np.iscomplexobj(Q):
+        # real products of the real and imaginary parts: no complex copy of Q (1.4 x faster)
+        P = np.empty(Q.shape[:2] + Y.shape[1:], dtype=complex)
+        np.matmul(Q, np.ascontiguousarray(Y.real), out=P.real)
+        np.matmul(Q, np.ascontiguousarray(Y.imag), out=P.imag)
+        return P
     return Q @ Y if Q.ndim == 3 else np.einsum("nkij,jn->kin", Q, Y)
 
 
@@ -195,13 +201,14 @@ def _rayleigh(P, Y, speed, guess, form="complex"):
 def _solve(pencil, lam, rhs):
     """Columns of T(lambda_j)^-1 rhs_j, pencil(columns, shifts) -> T of those columns (a
     slice); a shift that hits an eigenvalue to the last digit makes T exactly singular, and is
-    moved by a relative 1e-12 (harmless for inverse iteration). In chunks of CHUNK columns:
+    moved by a relative 1e-12 (harmless for inverse iteration). In chunks of CHUNK_BYTES:
     the pencils of a whole batch (520 x 40 x 40 complex, 13 MB) are freshly mapped memory on
-    every call, and building and factorising them chunk by chunk in cache took half the time
-    (measured on the general disc rotor of bench_ross)."""
+    every call; built and factorised chunk by chunk in cache they took 15.6 ms of CPU instead
+    of 19.2 ms (m = 40, 520 columns; m = 20, 574 columns: 4.8 ms instead of 5.2 ms)."""
     out = np.empty(rhs.shape, dtype=complex)
-    for start in range(0, len(lam), CHUNK):
-        columns = slice(start, start + CHUNK)
+    chunk = max(8, CHUNK_BYTES // (16 * rhs.shape[0] ** 2))
+    for start in range(0, len(lam), chunk):
+        columns = slice(start, start + chunk)
         b = rhs[:, columns].T[:, :, None]
         try:
             x = np.linalg.solve(pencil(columns, lam[columns]), b)
@@ -229,31 +236,28 @@ def _rqi_steps(Q, speed, lam, Y, previous, form):
     P = _apply(Q, Y)
     lam = _rayleigh(P, Y, speed, lam, form)
     converged = np.zeros(lam.shape, dtype=bool)
-    Y = Y.astype(complex)  # a copy
-    # The columns still iterating: a column that converged keeps its value (a second step
-    # would cost one more LU factorisation for a change below the convergence test's).
-    active = np.arange(len(lam))
-    Qa, sa, Pa = Q, speed, P
+    # The columns still iterating (None: all): a column that converged keeps its value (a
+    # further step would cost one more LU factorisation for a change below the test's).
+    active, Qa, sa, la, Pa, before = None, Q, speed, lam, P, previous
     for _ in range(MAX_STEPS):
-        la = lam[active]
-        sigma = _sigma(sa, form)
-        rhs = 2 * la * Pa[0] + Pa[1] + sigma * Pa[2]
+        rhs = 2 * la * Pa[0] + Pa[1] + _sigma(sa, form) * Pa[2]
         Ya = _solve(lambda columns, shift: _pencil_of(_columns(Qa, sa, columns), shift, form),
                     la, rhs)
-        if previous is not None:  # continuous phase, for the interpolation between speeds
-            before = previous[:, active]
+        if before is not None:  # continuous phase, for the interpolation between speeds
             Ya = Ya * (np.sum(before * Ya.conj(), axis=0) / np.sum(np.abs(Ya) ** 2, axis=0))
         Ya = Ya / np.linalg.norm(Ya, axis=0)
         Pa = _apply(Qa, Ya)
         new = _rayleigh(Pa, Ya, sa, la, form)
         done = np.abs(new - la) <= STEP_TOL * np.abs(new)
-        lam[active], Y[:, active], converged[active] = new, Ya, done
+        if active is None:
+            lam, Y, converged, active = new, Ya, done, np.arange(len(new))
+        else:
+            lam[active], Y[:, active], converged[active] = new, Ya, done
         if done.all():
             break
-        keep = ~done
-        active = active[keep]
+        active, la, Pa = active[~done], new[~done], Pa[:, :, ~done]
         Qa, sa = _columns(Q, speed, active)
-        Pa = Pa[:, :, keep]
+        before = None if previous is None else previous[:, active]
     return lam, Y, converged
 
 
@@ -479,16 +483,19 @@ def full_rqi_step(structure, speed, lam, X, solver=None):
     A, form = structure.stack(), structure.form
     P = np.array([_dense(Ai @ X) for Ai in A])
     lam = _rayleigh(P, X, speed, lam, form)
-    D, Kc = structure.damping(speed), structure.stiffness(speed)
     rhs = 2 * lam * P[0] + P[1] + _sigma(speed, form) * P[2]
     if solver is not None:
         Z = solver.solve(lam, speed, rhs)
     elif hasattr(structure.M, "tocsc"):
         from scipy.sparse.linalg import splu
 
+        D, Kc = structure.damping(speed), structure.stiffness(speed)
+
         Z = np.column_stack([splu((v * v * structure.M + v * D + Kc).tocsc()).solve(rhs[:, b])
                              for b, v in enumerate(lam)])
     else:
+        D, Kc = structure.damping(speed), structure.stiffness(speed)
+
         def pencil(columns, shift):
             v = shift[:, None, None]
             return v * v * structure.M + v * D + Kc
@@ -498,10 +505,11 @@ def full_rqi_step(structure, speed, lam, X, solver=None):
     return _rayleigh(P, Z, speed, lam, form), Z
 
 
-def branches(structures, speeds, n_modes, rtol=RTOL) -> Branches:
+def branches(structures, speeds, n_modes, rtol=RTOL, solver=None) -> Branches:
     """Lowest n_modes forward and n_modes backward branches at `speeds` (rad/s, ordered).
 
-    structures: one rotor_opt.matrices.Matrices (speed-free matrices) or one per speed.
+    structures: one rotor_opt.matrices.Matrices (speed-free matrices) or one per speed;
+    solver: full_solver(structures[0]) of speed-free matrices where the caller has it.
     """
     speeds = np.asarray(speeds, dtype=float)
     structures = list(structures)
@@ -520,7 +528,8 @@ def branches(structures, speeds, n_modes, rtol=RTOL) -> Branches:
     checks = sorted({0, len(speeds) // 2, len(speeds) - 1})
     solvers = {}  # per check speed (one shared by all for speed-free matrices)
     if len(structures) == 1:
-        solvers = dict.fromkeys(checks, full_solver(structures[0]))
+        solvers = dict.fromkeys(checks, full_solver(structures[0]) if solver is None
+                                else solver)
     for rounds in range(MAX_ROUNDS + 1):
         reduced = _Reduced(W, structures)
         lams, Ys, whirls = _continue(reduced, speeds, n_modes)
