@@ -22,9 +22,14 @@ the 2n state matrix costs O(n^3) per speed and returns all 2n modes.
    turns (MAC < MIN_MAC to the previous speed), two branches meet, or a corrector moved by more
    than MAX_MOVE of the distance to the nearest other prediction (it landed on a neighbour);
    it is then subdivided (step-size control), and only as a last resort redone by a dense
-   eigen solve of the small reduced problem with MAC assignment.
+   eigen solve of the small reduced problem with MAC assignment. Every STRIDE-th speed is
+   continued in sequence; the speeds between start from the cubic through the two solved
+   speeds on either side and take their RQI steps in one batch. A column that passed the
+   convergence test stops iterating (each step is one LU factorisation per column, the cost
+   that dominates: docs/performance.md).
 4. Verification: at the first, middle and last speed every Ritz pair takes one such step on the
-   FULL model; the change of lambda estimates its error (the step converges cubically). Above
+   FULL model (banded LU, rotor_opt.banded); the change of lambda estimates its error (the
+   step converges cubically). Above
    `rtol` the corrected full vectors join the basis and the branches are recomputed, at most
    MAX_ROUNDS times; then ReductionFailed tells the caller to use dense solves.
 """
@@ -42,6 +47,10 @@ RTOL = 1e-8  # accepted relative eigenvalue error estimate at the check speeds
 MAX_ROUNDS = 4
 MIN_MAC = 0.5  # between the vectors of one branch at neighbouring speeds
 STEP_TOL = 1e-5  # an RQI step that moved lambda by more than this (relative) is repeated
+# The real form's one-sided RQI converges quadratically, not cubically: a step that moved
+# lambda by d leaves an error ~ c d^2 (measured on the general disc rotor of bench_ross: up to
+# 3.6e-9 after steps that moved by < 1e-5, 6.3e-11 after steps that moved by < 1e-6).
+STEP_TOL_REAL = 1e-6
 MAX_STEPS = 4
 STRIDE = 6  # speeds continued in sequence; those between are solved in one batch
 MARGIN = 1  # branches followed per whirl beyond those asked for (jump detection)
@@ -221,7 +230,8 @@ def _solve(pencil, lam, rhs):
 def _rqi(Q, speed, lam, Y, previous=None, form="complex"):
     """RQI steps (module docstring, step 3) for the columns of Y; Q (5, m, m) or one per column
     (N, 5, m, m), speed a scalar or one per column. Returns (lambda, Y, converged per column:
-    the last step moved lambda by at most STEP_TOL, relative)."""
+    the last step moved lambda by at most STEP_TOL, STEP_TOL_REAL in the real form,
+    relative)."""
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         # A step far from any eigenpair can produce inf / nan: reported as not converged.
         return _rqi_steps(Q, speed, lam, Y, previous, form)
@@ -239,6 +249,7 @@ def _rqi_steps(Q, speed, lam, Y, previous, form):
     # The columns still iterating (None: all): a column that converged keeps its value (a
     # further step would cost one more LU factorisation for a change below the test's).
     active, Qa, sa, la, Pa, before = None, Q, speed, lam, P, previous
+    tolerance = STEP_TOL if form == "complex" else STEP_TOL_REAL
     for _ in range(MAX_STEPS):
         rhs = 2 * la * Pa[0] + Pa[1] + _sigma(sa, form) * Pa[2]
         Ya = _solve(lambda columns, shift: _pencil_of(_columns(Qa, sa, columns), shift, form),
@@ -248,7 +259,7 @@ def _rqi_steps(Q, speed, lam, Y, previous, form):
         Ya = Ya / np.linalg.norm(Ya, axis=0)
         Pa = _apply(Qa, Ya)
         new = _rayleigh(Pa, Ya, sa, la, form)
-        done = np.abs(new - la) <= STEP_TOL * np.abs(new)
+        done = np.abs(new - la) <= tolerance * np.abs(new)
         if active is None:
             lam, Y, converged, active = new, Ya, done, np.arange(len(new))
         else:

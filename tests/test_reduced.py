@@ -156,3 +156,62 @@ def test_coarse_grids_follow_the_branches_of_a_fine_dense_diagram(name, top_rpm,
     fast = ro.campbell(model, speeds, n_modes, critical=False, method="reduced")
     lam_fast = fast.decay_rates + 1j * fast.frequencies
     assert np.max(np.abs(lam_fast - lam_truth) / np.abs(lam_truth)) < 1e-8
+
+
+def general_disc_rotor():
+    """disc_rotor on anisotropic, cross-coupled supports, bearing_a in a housing on its own
+    mount (the third rotor of benchmarks/bench_ross.py): housing DOFs numbered last."""
+    with open(ROOT / "problems" / "disc_rotor.toml", "rb") as stream:
+        data = tomllib.load(stream)
+    for support in data["supports"]:
+        support.pop("stiffness"), support.pop("damping")
+        support.update(kxx=2e7, kyy=1.2e7, kxy=2e6, kyx=-1e6, cxx=200.0, cyy=150.0)
+    data["supports"][0]["housing"] = {"name": "housing_a", "mass": 0.5, "kxx": 5e7,
+                                      "kyy": 3e7, "cxx": 500.0, "cyy": 400.0}
+    return ro.build_model(ro.problem_from_dict(data, source="disc_rotor_general"))
+
+
+@pytest.mark.parametrize("name", ["general", "disc_rotor"])
+def test_banded_full_solves_equal_dense_lu(name):
+    """rotor_opt.banded: the renumbered banded LU solves T(lambda) x = b like the dense LU.
+    Both are backward stable (partial pivoting), so the residual is round-off: below
+    1e-13 of |T| |x| (n eps ~ 2e-14 for n = 86); the housing rotor is renumbered (its natural
+    band spans the whole matrix), the isotropic rotor keeps its numbering."""
+    model = general_disc_rotor() if name == "general" else model_of(name)
+    structure = campbell_module.structures_over(model, [0.0])[0]
+    solver = reduced.full_solver(structure)
+    assert solver is not None and 3 * solver.lower + 1 < model.n_dof / 3
+    natural = bool(np.all(solver.permutation == np.arange(model.n_dof)))
+    assert natural == (name == "disc_rotor")
+    rng = np.random.default_rng(1)
+    speed = 2000.0
+    lam = np.array([-3 + 1000j, -20 + 5000j, -50 + 9000j])
+    rhs = rng.standard_normal((model.n_dof, 3)) + 1j * rng.standard_normal((model.n_dof, 3))
+    x = solver.solve(lam, speed, rhs)
+    for b, value in enumerate(lam):
+        T = structure.pencil(value, speed)
+        residual = np.linalg.norm(T @ x[:, b] - rhs[:, b])
+        assert residual < 1e-13 * np.linalg.norm(T, 2) * np.linalg.norm(x[:, b])
+        dense = np.linalg.solve(T, rhs[:, b])
+        # the two solutions differ by the condition number times round-off
+        assert np.linalg.norm(x[:, b] - dense) < 1e-13 * np.linalg.cond(T) * np.linalg.norm(
+            dense)
+    small = campbell_module.structures_over(model_of("friswell_5_9_1"), [0.0])[0]
+    assert reduced.full_solver(small) is None  # 14 DOFs: no band narrow enough to save work
+
+
+def test_interpolation_between_anchors_is_cubic():
+    """The predictor between solved speeds reproduces a cubic exactly inside the grid and a
+    quadratic where only three nodes exist (next to the last one); round-off 1e-12."""
+    speeds = np.geomspace(1.0, 50.0, 20)
+    nodes = np.array([0, 5, 9, 14, 19])
+    between = np.setdiff1d(np.arange(20), nodes)
+    weights, used = reduced._interpolation(speeds, nodes, between)
+    assert np.allclose(weights.sum(axis=1), 1.0, rtol=0, atol=1e-12)
+    inner = (between > nodes[1]) & (between < nodes[-2])
+    cubic = lambda w: 2 - w + 0.3 * w ** 2 - 0.01 * w ** 3  # noqa: E731
+    quadratic = lambda w: 2 - w + 0.3 * w ** 2  # noqa: E731
+    predicted = np.sum(weights * cubic(speeds[used]), axis=1)
+    assert np.allclose(predicted[inner], cubic(speeds[between][inner]), rtol=1e-12)
+    predicted = np.sum(weights * quadratic(speeds[used]), axis=1)
+    assert np.allclose(predicted, quadratic(speeds[between]), rtol=1e-12)
