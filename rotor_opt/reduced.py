@@ -48,9 +48,11 @@ MAX_ROUNDS = 4
 MIN_MAC = 0.5  # between the vectors of one branch at neighbouring speeds
 STEP_TOL = 1e-5  # an RQI step that moved lambda by more than this (relative) is repeated
 # The real form's one-sided RQI converges quadratically, not cubically: a step that moved
-# lambda by d leaves an error ~ c d^2 (measured on the general disc rotor of bench_ross: up to
-# 3.6e-9 after steps that moved by < 1e-5, 6.3e-11 after steps that moved by < 1e-6).
-STEP_TOL_REAL = 1e-6
+# lambda by d leaves an error ~ c d^2. Measured on the general disc rotor of bench_ross (the
+# change of the 50 x 13 values by three more steps): 3.6e-9 with a test of 1e-5, 3.6e-10 with
+# 2e-6 (below the 4.8e-10 of the earlier code, which iterated every column of a batch until
+# the last one converged), 6.3e-11 with 1e-6 (8 % more LU factorisations).
+STEP_TOL_REAL = 2e-6
 MAX_STEPS = 4
 STRIDE = 6  # speeds continued in sequence; those between are solved in one batch
 MARGIN = 1  # branches followed per whirl beyond those asked for (jump detection)
