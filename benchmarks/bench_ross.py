@@ -11,8 +11,9 @@ ROSS gets the same elements, materials, discs (`DiskElement.from_geometry`) and 
 the rotor of `rotor_opt.to_ross` (rotor_opt/io/ross.py), the one builder of a ROSS rotor.
 
 Measured (2026-12-15, benchmarks/results.txt): the general rotor's 8 lowest frequencies to
-2e-10 and its 50-speed Campbell diagram to 6e-9 relative; its Campbell time 0.8 x ROSS's
-(target 5 x: missed, docs/performance.md says why). The isotropic rotors: the bending
+2e-10 and its 50-speed Campbell diagram to 6e-9 relative; its Campbell time 1.1 x ROSS's
+(0.8 x before the continuation's LU count and overheads were cut; target 5 x: missed,
+docs/performance.md says why and what the floor of the method is). The isotropic rotors: the bending
 frequencies agree to better than 1e-6 % on both (the same
 Timoshenko element, shear coefficient and disc inertia in effect), at one speed and over the
 Campbell diagram. rotor_opt's Campbell diagram takes the reduced path (rotor_opt.reduced);
