@@ -33,7 +33,7 @@ class BandedPencil:
         inside = (j >= 0) & (j < n)
         i, j = i[inside], j[inside]
         renumbered = stack[:, permutation][:, :, permutation]
-        self.bands = np.zeros((5, rows, n))
+        self.bands = np.zeros((5, rows, n), dtype=stack.dtype)
         self.bands[:, 2 * lower + i - j, j] = renumbered[:, i, j]  # ab[kl + ku + i - j, j]
 
     def solve(self, lam, speed, rhs):

@@ -29,9 +29,9 @@ the 2n state matrix costs O(n^3) per speed and returns all 2n modes.
    that dominates: docs/performance.md).
 4. Verification: at the first, middle and last speed every Ritz pair takes one such step on the
    FULL model (banded LU, rotor_opt.banded); the change of lambda estimates its error (the
-   step converges cubically). Above
-   `rtol` the corrected full vectors join the basis and the branches are recomputed, at most
-   MAX_ROUNDS times; then ReductionFailed tells the caller to use dense solves.
+   step converges cubically). Above `rtol` the corrected full vectors join the basis and the
+   branches are recomputed, at most MAX_ROUNDS times; then ReductionFailed tells the caller
+   to use dense solves.
 """
 from __future__ import annotations
 
@@ -503,7 +503,6 @@ def full_rqi_step(structure, speed, lam, X, solver=None):
         from scipy.sparse.linalg import splu
 
         D, Kc = structure.damping(speed), structure.stiffness(speed)
-
         Z = np.column_stack([splu((v * v * structure.M + v * D + Kc).tocsc()).solve(rhs[:, b])
                              for b, v in enumerate(lam)])
     else:
