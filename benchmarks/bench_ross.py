@@ -21,6 +21,8 @@ the dense path (a full eigen solve per speed) is timed once for reference. Model
 differences:
 * ROSS has 6 DOF per node (also axial and torsional); those modes have no counterpart here and
   are listed as unmatched;
+Times: wall clock, best of 5 interleaved runs, and CPU time (process_time) of further
+interleaved runs, which other processes' load on the shared machine does not enter.
 Frequencies compared: the damped natural frequencies |Im lambda| at the problem's speed, each
 rotor_opt mode matched to the nearest ROSS mode of the same whirl direction.
 """
@@ -48,6 +50,15 @@ def _best(function, repeat):
         function()
         best = min(best, time.perf_counter() - start)
     return best
+
+
+def _cpu(function):
+    """CPU seconds of one call: both contenders run single-threaded in this process, so the
+    CPU time is what wall time would be on an idle machine, and other processes' load (the
+    shared machine) does not enter it."""
+    start = time.process_time()
+    function()
+    return time.process_time() - start
 
 
 def general_disc_rotor():
@@ -97,7 +108,7 @@ def compare(problem, rs, repeat=5):
     diagram = ro.campbell(model, speeds, n_modes=CAMPBELL_MODES)
     # Interleaved repetitions, best of each: a burst of load on the shared machine then hits
     # one repetition of every contender, not all repetitions of one.
-    t_ours = t_ours_nocrit = t_ross = math.inf
+    t_ours = t_ours_nocrit = t_ross = c_ours = c_ross = math.inf
     for _ in range(repeat):
         t_ours = min(t_ours, _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES),
                                    1))
@@ -105,6 +116,9 @@ def compare(problem, rs, repeat=5):
             model, speeds, n_modes=CAMPBELL_MODES, critical=False), 1))
         t_ross = min(t_ross, _best(lambda: rotor.run_campbell(
             speeds, frequencies=2 * CAMPBELL_MODES), 1))
+        c_ours = min(c_ours, _cpu(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES)))
+        c_ross = min(c_ross, _cpu(lambda: rotor.run_campbell(
+            speeds, frequencies=2 * CAMPBELL_MODES)))
     t_dense = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES, critical=False,
                                         method="dense"), 1)
     # Campbell frequencies side by side: every rotor_opt branch value against the nearest of
@@ -116,7 +130,8 @@ def compare(problem, rs, repeat=5):
         for s in range(len(speeds)) for f in diagram.frequencies[s] if np.isfinite(f))
     return dict(name=problem.name, speed=speed, rows=rows, unmatched=unmatched,
                 n_dof=model.n_dof, t_ours=t_ours, t_ours_nocrit=t_ours_nocrit, t_ross=t_ross,
-                t_dense=t_dense, method=diagram.method, estimate=diagram.error_estimate,
+                t_dense=t_dense, c_ours=c_ours, c_ross=c_ross, method=diagram.method,
+                estimate=diagram.error_estimate,
                 campbell_diff=campbell_diff, form=model.form)
 
 
@@ -150,6 +165,8 @@ def main(argv=None):
         target = "target 5 x at 1e-8" if r["form"] == "real" else "target 30 x"
         print(f"  ratio ROSS / rotor_opt: {r['t_ross'] / r['t_ours']:.1f} x "
               f"({r['t_ross'] / r['t_ours_nocrit']:.1f} x without critical speeds; {target})")
+        print(f"  CPU time (with critical speeds): rotor_opt {r['c_ours']:.4f} s, ROSS "
+              f"{r['c_ross']:.4f} s, ratio {r['c_ross'] / r['c_ours']:.1f} x")
     return 0
 
 
