@@ -36,6 +36,7 @@ class RotorModel:
     gap_function: ca.Function | None = None  # (speed, p) -> gap temperature, power, Re, ...
     layout: DofLayout | None = None  # the DOFs; layout.form "complex" or "real" (general)
     speed_dependent: bool = False  # matrices depend on the speed (gap, coefficient tables)
+    parameter_targets: tuple = ()  # ((name, (target, ...)), ...): what each parameter sets
 
     @property
     def n_nodes(self):
@@ -283,7 +284,8 @@ def build_model(problem, parameters=None, coupling=None, fluid_forces=None,
         raise ValueError(f"coupling must be one of {COUPLINGS}, got {coupling!r}")
     if coupling != "dry" and not problem.confinements:
         coupling = "dry"  # nothing is confined: the fluid layers have nothing to add
-    components, p, names, nominal = symbolic(problem, groups(parameters))
+    parameter_groups = groups(parameters)
+    components, p, names, nominal = symbolic(problem, parameter_groups)
     speed = ca.SX.sym("speed")
     positions = problem.node_positions
     layout = DofLayout(len(positions), len(problem.housings), model_form(problem, components))
@@ -310,7 +312,9 @@ def build_model(problem, parameters=None, coupling=None, fluid_forces=None,
     return RotorModel(problem=problem, node_positions=tuple(positions), n_dof=n_dof,
                       parameter_names=names, parameter_values=nominal, function=function,
                       structure=structure, coupling=coupling, gap_function=gap_function,
-                      layout=layout, speed_dependent=coupling != "dry"
+                      layout=layout, parameter_targets=tuple(
+                          (name, tuple(targets)) for name, targets in parameter_groups.items()),
+                      speed_dependent=coupling != "dry"
                       or ca.depends_on(ca.vertcat(*(ca.vec(matrices[k])
                                                     for k in MATRIX_NAMES)), speed))
 

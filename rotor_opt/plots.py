@@ -299,6 +299,49 @@ def plot_front(front, ax=None, title=None):
     return fig
 
 
+def plot_transient(result, title=None):
+    """A transient (rotor_opt.transient.TransientResult): the orbits (x against y), the time
+    histories of x and, for a run-up or coast-down, the orbit radius against speed with the
+    steady unbalance response's radius beside it (dashed) when the result carries it."""
+    plt = pyplot()
+    ramp = not result.profile.constant
+    fig, axes = plt.subplots(1, 3 if ramp else 2, figsize=(15 if ramp else 10, 4.5))
+    orbit, history = axes[0], axes[1]
+    for k, z in enumerate(result.positions):
+        label = f"z = {1e3 * z:.1f} mm"
+        orbit.plot(1e6 * result.x[k], 1e6 * result.y[k], lw=0.6, label=label)
+        history.plot(result.times, 1e6 * result.x[k], lw=0.6, label=label)
+    if result.contact is not None:
+        angle = np.linspace(0.0, 2 * np.pi, 361)
+        bore = 1e6 * result.contact.clearance
+        orbit.plot(bore * np.cos(angle), bore * np.sin(angle), "k--", lw=0.8,
+                   label="clearance")
+    orbit.set_aspect("equal", adjustable="datalim")
+    orbit.set_xlabel("x [um]")
+    orbit.set_ylabel("y [um]")
+    orbit.set_title("orbits")
+    history.set_xlabel("time [s]")
+    history.set_ylabel("x [um]")
+    history.set_title("time history")
+    if ramp:
+        versus = axes[2]
+        for k, z in enumerate(result.positions):
+            line, = versus.plot(rpm(result.speeds), 1e6 * result.radius[k], lw=0.6,
+                                label=f"z = {1e3 * z:.1f} mm")
+            if result.steady_speeds is not None:
+                versus.plot(rpm(result.steady_speeds), 1e6 * result.steady_radius[:, k], "--",
+                            color=line.get_color(), lw=1.0, label="steady")
+        versus.set_xlabel("speed [rpm]")
+        versus.set_ylabel("orbit radius [um]")
+        versus.set_title(result.kind + ": radius against speed")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title or f"Transient: {result.kind}")
+    fig.tight_layout()
+    return fig
+
+
 def save(fig, path):
     """Write the figure (format from the file name) and close it."""
     fig.savefig(path, dpi=120, bbox_inches="tight")

@@ -135,6 +135,7 @@ class Analysis:
     response_nodes: tuple[int, ...] = ()
     # (minimum, maximum continuous) operating speed [rad/s] (API 684); None: the speed alone
     operating_range: tuple[float, float] | None = None
+    gravity: float = 0.0  # m/s^2, acting in -y (rotor_opt.transient)
 
 
 @dataclass(frozen=True)
@@ -240,6 +241,26 @@ class Confinement:
     def length(self):
         """Confined length [m]."""
         return self.end - self.start
+
+
+@dataclass(frozen=True)
+class RubSpec:
+    """The [rub] table: the penalty contact law at the confined nodes (rotor_opt.contact).
+
+    Defaults: 1e7 N/m per node (of the order of a steel rotor pressed on an aluminium bore over
+    a few mm of contact line; stiffer values only shorten the contact and the time steps),
+    100 N s/m (a damping ratio ~0.08 on the 0.038 kg per node of the paper rotor's disc),
+    Coulomb friction 0.2 (dry steel on aluminium or steel with an oxide film, 0.1-0.3 in rub
+    studies), smoothing of the penetration clearance / 1000, of the sliding sign 1 mm/s.
+    """
+
+    contact_stiffness: float = 1.0e7  # N/m per confined node
+    contact_damping: float = 100.0  # N s/m per confined node
+    friction_coefficient: float = 0.2
+    penetration_smoothing: float | None = None  # m; None: clearance * DEFAULT_SMOOTHING_FRACTION
+    sliding_velocity_smoothing: float = 1.0e-3  # m/s
+
+    DEFAULT_SMOOTHING_FRACTION = 1.0e-3
 
 
 @dataclass(frozen=True)

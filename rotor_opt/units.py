@@ -21,6 +21,8 @@ KINDS = {
     "damping": ("[mass] / [time]", "N * s / m"),
     "tilt_damping": ("[mass] * [length] ** 2 / [time]", "N * m * s"),
     "time": ("[time]", "s"),
+    "acceleration": ("[length] / [time] ** 2", "m / s ** 2"),
+    "velocity": ("[length] / [time]", "m / s"),
     "speed": ("1 / [time]", "rad / s"),
     "unbalance": ("[mass] * [length]", "kg * m"),
     "angle": ("", "rad"),

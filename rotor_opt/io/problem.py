@@ -85,7 +85,7 @@ def problem_from_dict(data, source="<dict>") -> Problem:
     """A Problem from the parsed TOML `data`: every table read in turn, unknown keys refused,
     every name entered into one namespace (tables.Reading), plain-number lengths checked for
     plausibility (an InputWarning)."""
-    from . import design, gap, montecarlo
+    from . import design, gap, montecarlo, rub
 
     reading = Reading(source)
     root = Table(data, source, "", reading)
@@ -115,6 +115,7 @@ def problem_from_dict(data, source="<dict>") -> Problem:
     problem = gap.read_gap_tables(root, problem, locate)
     problem = design.read_design(root, problem, locate)  # after the gap: its objective needs it
     problem = montecarlo.read_montecarlo(root, problem, locate)
+    problem = rub.read_rub(root, problem)  # after the gap: rub needs a confinement
     root.finish()
     _check_plain_lengths(reading, problem)
     return problem
@@ -369,6 +370,7 @@ def _analysis(root, locate):
             raise ProblemError(table.source, table.where("operating_range"),
                                "the minimum speed must not exceed the maximum")
         operating_range = tuple(values)
+    gravity = table.quantity("gravity", "acceleration", default=0.0, nonnegative=True)
     table.finish()
     return Analysis(speed=speed, speeds=speeds, response_nodes=tuple(nodes),
-                    operating_range=operating_range)
+                    operating_range=operating_range, gravity=gravity)

@@ -1,0 +1,157 @@
+"""Transients: rotor_opt against ROSS's run_time_response at equal accuracy, and the time of
+a run-up of the paper rotor with the thermal coupling (ratios and times in one run).
+
+    python benchmarks/bench_transient.py          # ROSS part needs `pip install -e '.[bench]'`
+
+1. Constant speed, the 20-element disc rotor (problems/disc_rotor.toml) at 10 000 rpm from
+   rest over 0.05 s with its unbalance, output at the same 2001 times. Reference: scipy's
+   DOP853 at rtol 1e-10 on the assembled real-coordinate matrices. ROSS (run_time_response,
+   lsim with the force linear between the samples) is run on those times; rotor_opt with the
+   fewest steps per revolution (from 8 up) that is at least as accurate as ROSS against the
+   reference. Both timed with the rotor / model built beforehand, best of 5, interleaved.
+   Target: rotor_opt at least 10 x faster.
+2. The paper rotor (problems/paper_rotor.toml, thermal coupling), run-up 0 -> 100 000 rpm in
+   0.5 s from rest, 1e-6 kg m unbalance at the disc's middle node (the file has none),
+   default settings (16 steps per revolution). Target: under 5 s.
+3. The gradient of the run-up peak (rotor_opt.transient.run_up_peak_function) of the same
+   run with respect to the clearance and the support damping: time of value + gradient.
+"""
+from __future__ import annotations
+
+import math
+import pathlib
+import sys
+import time
+
+import numpy as np
+import scipy.integrate
+
+import rotor_opt as ro
+from rotor_opt.specs import Unbalance
+from rotor_opt.transient import run_up_peak_function, transient_response
+from rotor_opt.transient_system import real_layout, real_numeric
+
+HERE = pathlib.Path(__file__).resolve().parent
+
+
+def best_of(function, repeat=5):
+    """The shortest of `repeat` wall times of function() [s]."""
+    best = math.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def dop853(model, speed, times, node):
+    """x + i y at `node` of the assembled equations (constant speed, unbalance), DOP853."""
+    layout = real_layout(model)
+    n = layout.n_dof
+    real = real_numeric(model, model.matrices(speed))
+    Minv = np.linalg.inv(real["M"])
+    D = Minv @ (real["C"] + speed * real["G"])
+    S = Minv @ (real["K"] + speed * real["Cr"])
+    items = [(layout.displacement(u.node), u.magnitude, u.phase)
+             for u in model.problem.unbalances]
+
+    def rhs(t, state):
+        f = np.zeros(n)
+        for (dx, dy), me, phase in items:
+            f[dx] += me * speed ** 2 * math.cos(speed * t + phase)
+            f[dy] += me * speed ** 2 * math.sin(speed * t + phase)
+        return np.concatenate([state[n:], Minv @ f - D @ state[n:] - S @ state[:n]])
+    solution = scipy.integrate.solve_ivp(rhs, (times[0], times[-1]), np.zeros(2 * n),
+                                         method="DOP853", rtol=1e-10, atol=1e-16,
+                                         t_eval=times)
+    dx, dy = layout.displacement(node)
+    return solution.y[dx] + 1j * solution.y[dy]
+
+
+def constant_speed_against_ross():
+    """Part 1: (ROSS error, ROSS time, our steps per revolution, our error, our time)."""
+    sys.path.insert(0, str(HERE))
+    try:
+        from bench_ross import _import_ross, ross_rotor
+
+        rs = _import_ross()
+    except ImportError:
+        print("1. ROSS is not installed (pip install -e '.[bench]'): skipped")
+        return None
+    problem = ro.load_problem(ro.shipped_problem("disc_rotor"))
+    model = ro.build_model(problem)
+    rotor = ross_rotor(problem, rs)
+    speed, node = float(ro.rad_s(10000.0)), 7
+    times = np.linspace(0.0, 0.05, 2001)
+    start = time.perf_counter()
+    reference = dop853(model, speed, times, node)
+    print(f"1. reference: DOP853 rtol 1e-10 in {time.perf_counter() - start:.1f} s")
+    peak = np.abs(reference).max()
+    force = np.zeros((len(times), rotor.ndof))
+    for item in problem.unbalances:
+        amplitude = item.magnitude * speed ** 2
+        force[:, rotor.number_dof * item.node] += amplitude * np.cos(speed * times + item.phase)
+        force[:, rotor.number_dof * item.node + 1] += amplitude * np.sin(speed * times
+                                                                          + item.phase)
+
+    def ross():
+        out = np.asarray(rotor.run_time_response(speed, force, times).yout)
+        return out[:, rotor.number_dof * node] + 1j * out[:, rotor.number_dof * node + 1]
+    ross_error = np.abs(ross() - reference).max() / peak
+
+    def ours(spp):
+        result = transient_response(model, 0.05, speed=speed, times=times, nodes=(node,),
+                                    steps_per_period=spp)
+        return result.x[0] + 1j * result.y[0]
+    for spp in (8, 10, 12, 14, 16, 20, 24, 32, 48, 64):
+        our_error = np.abs(ours(spp) - reference).max() / peak
+        if our_error <= ross_error:
+            break
+    t_ross = t_ours = math.inf
+    for _ in range(5):  # interleaved: a burst of load hits both
+        t_ross = min(t_ross, best_of(ross, 1))
+        t_ours = min(t_ours, best_of(lambda: ours(spp), 1))
+    print(f"   ROSS run_time_response: error {ross_error:.3g} of the peak, {1e3 * t_ross:.1f} ms")
+    print(f"   rotor_opt, {spp} steps per revolution: error {our_error:.3g}, "
+          f"{1e3 * t_ours:.1f} ms")
+    print(f"   rotor_opt is {t_ross / t_ours:.1f} x faster at equal accuracy (target 10 x)")
+    return ross_error, t_ross, spp, our_error, t_ours
+
+
+def paper_run_up():
+    """Parts 2 and 3: the run-up's time, and the peak's value and gradient time."""
+    problem = ro.load_problem(ro.shipped_problem("paper_rotor"))
+    confinement = problem.confinements[0]
+    node = (confinement.start_node + confinement.end_node) // 2
+    unbalance = [Unbalance(node=node, position=problem.node_positions[node], magnitude=1e-6)]
+    model = ro.build_model(problem)
+    run_up = (0.0, float(ro.rad_s(100000.0)))
+    start = time.perf_counter()
+    result = transient_response(model, 0.5, run_up=run_up, unbalances=unbalance, nodes=(node,))
+    elapsed = time.perf_counter() - start
+    peak = result.radius[0].max()
+    print(f"2. paper rotor, thermal, 0 -> 100 000 rpm in 0.5 s: {result.steps} steps in "
+          f"{elapsed:.2f} s (target < 5 s); peak orbit {1e6 * peak:.3f} um at "
+          f"{ro.rpm(result.speeds[result.radius[0].argmax()]):.0f} rpm; closest approach to "
+          f"the bore {1e6 * -result.contact.max_penetration:.1f} um")
+    designed = ro.build_model(problem, parameters={
+        "clearance": [f"{confinement.name}.clearance"],
+        "support_damping": [f"{s.name}.damping" for s in problem.supports]})
+    start = time.perf_counter()
+    function = run_up_peak_function(designed, run_up, 0.5, node=node, unbalances=unbalance)
+    value = function()
+    gradient = function.gradient()
+    elapsed_gradient = time.perf_counter() - start
+    print(f"3. smooth peak {1e6 * value:.4f} um, d/d(clearance, support damping) = "
+          f"{gradient[0]:.4g}, {gradient[1]:.4g} m/(m, N s/m): build, value and adjoint "
+          f"gradient in {elapsed_gradient:.1f} s")
+    return elapsed, elapsed_gradient
+
+
+def main():
+    constant_speed_against_ross()
+    paper_run_up()
+
+
+if __name__ == "__main__":
+    main()
