@@ -11,10 +11,14 @@ a run-up of the paper rotor with the thermal coupling (ratios and times in one r
    reference. Both timed with the rotor / model built beforehand, best of 5, interleaved.
    Target: rotor_opt at least 10 x faster.
 2. The paper rotor (problems/paper_rotor.toml, thermal coupling), run-up 0 -> 100 000 rpm in
-   0.5 s from rest, 1e-6 kg m unbalance at the disc's middle node (the file has none),
-   default settings (16 steps per revolution). Target: under 5 s.
+   0.5 s from rest, the file's unbalance (0.24 g mm at the disc's middle node), default
+   settings (16 steps per revolution), the whole call. Target: under 5 s.
 3. The gradient of the run-up peak (rotor_opt.transient.run_up_peak_function) of the same
    run with respect to the clearance and the support damping: time of value + gradient.
+4. Cost against the number of elements: the disc rotor's shaft cut into N = 20 ... 160
+   elements (as benchmarks/bench_scaling.py), 0.05 s at 10 000 rpm from rest (the numeric
+   linear map of a constant-speed run) and a run-up 0 -> 10 000 rpm in 0.05 s (CasADi steps),
+   each the whole call (building the step Function included), best of 3; growth exponents.
 """
 from __future__ import annotations
 
@@ -27,7 +31,6 @@ import numpy as np
 import scipy.integrate
 
 import rotor_opt as ro
-from rotor_opt.specs import Unbalance
 from rotor_opt.transient import run_up_peak_function, transient_response
 from rotor_opt.transient_system import real_layout, real_numeric
 
@@ -70,17 +73,14 @@ def dop853(model, speed, times, node):
 
 def constant_speed_against_ross():
     """Part 1: (ROSS error, ROSS time, our steps per revolution, our error, our time)."""
-    sys.path.insert(0, str(HERE))
     try:
-        from bench_ross import _import_ross, ross_rotor
-
-        rs = _import_ross()
+        ro.io.ross.ross_package()  # ImportError without ROSS
     except ImportError:
         print("1. ROSS is not installed (pip install -e '.[bench]'): skipped")
         return None
     problem = ro.load_problem(ro.shipped_problem("disc_rotor"))
     model = ro.build_model(problem)
-    rotor = ross_rotor(problem, rs)
+    rotor = ro.to_ross(problem)
     speed, node = float(ro.rad_s(10000.0)), 7
     times = np.linspace(0.0, 0.05, 2001)
     start = time.perf_counter()
@@ -122,8 +122,8 @@ def paper_run_up():
     """Parts 2 and 3: the run-up's time, and the peak's value and gradient time."""
     problem = ro.load_problem(ro.shipped_problem("paper_rotor"))
     confinement = problem.confinements[0]
-    node = (confinement.start_node + confinement.end_node) // 2
-    unbalance = [Unbalance(node=node, position=problem.node_positions[node], magnitude=1e-6)]
+    node = problem.unbalances[0].node
+    unbalance = problem.unbalances
     model = ro.build_model(problem)
     run_up = (0.0, float(ro.rad_s(100000.0)))
     start = time.perf_counter()
@@ -148,9 +148,35 @@ def paper_run_up():
     return elapsed, elapsed_gradient
 
 
+def growth_with_elements(elements=(20, 40, 80, 160)):
+    """Part 4: seconds per call against elements, constant speed and run-up."""
+    sys.path.insert(0, str(HERE))
+    from bench_scaling import model_with
+
+    speed = float(ro.rad_s(10000.0))
+    rows = []
+    print("4. elements  DOFs  constant speed s  run-up s  run-up steps")
+    for count in elements:
+        model = model_with(count)
+        constant = best_of(lambda: transient_response(model, 0.05, speed=speed, nodes=(7,)), 3)
+        steps = []
+
+        def run_up():
+            steps.append(transient_response(model, 0.05, run_up=(0.0, speed), nodes=(7,)).steps)
+        ramp = best_of(run_up, 3)
+        rows.append((count, model.n_dof, constant, ramp))
+        print(f"   {count:8d} {model.n_dof:5d} {constant:17.3f} {ramp:9.3f} {steps[-1]:13d}")
+    n = np.log([r[0] for r in rows])
+    for label, k in (("constant speed", 2), ("run-up", 3)):
+        slope = np.polyfit(n, np.log([r[k] for r in rows]), 1)[0]
+        print(f"   growth exponent, {label}: time ~ elements^{slope:.2f}")
+    return rows
+
+
 def main():
     constant_speed_against_ross()
     paper_run_up()
+    growth_with_elements()
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@
         # numbers tests/test_transient.py compares with
 
 The rotor: problems/disc_rotor.toml (20 Timoshenko elements, disc at node 7, two damped
-isotropic bearings) mapped to ROSS as benchmarks/bench_ross.py does (ross_rotor). The run:
+isotropic bearings) mapped to ROSS by rotor_opt.to_ross (rotor_opt/io/ross.py). The run:
 constant speed 10 000 rpm from rest over 0.05 s with the file's unbalance (10 g mm at node 7,
 phase 0) as the force F_x = m e w^2 cos(w t), F_y = m e w^2 sin(w t) on node 7, ROSS's
 `run_time_response` (its state-space path: scipy.signal.lsim, exact for a force linear
@@ -20,7 +20,6 @@ from __future__ import annotations
 import json
 import os
 import platform
-import sys
 
 import numpy as np
 import scipy.linalg
@@ -63,15 +62,13 @@ def closed_form(model, unbalances, speed, times, x0=None):
 
 
 def main():
-    sys.path.insert(0, HERE)
-    from bench_ross import _import_ross, ross_rotor
-
-    rs = _import_ross()
     import rotor_opt as ro
+
+    rs = ro.io.ross.ross_package()
 
     problem = ro.load_problem(ro.shipped_problem("disc_rotor"))
     model = ro.build_model(problem)
-    rotor = ross_rotor(problem, rs)
+    rotor = ro.to_ross(problem)
     speed = float(ro.rad_s(SPEED_RPM))
     times = np.linspace(0.0, DURATION, SAMPLES)
     force = np.zeros((SAMPLES, rotor.ndof))

@@ -4,7 +4,9 @@
 
 bench_ross.py (skipped without ROSS: pip install -e '.[bench]'), bench_scaling.py,
 bench_coldstart.py, bench_montecarlo.py (--samples per worker count; --quick: 20 samples and
-elements up to 160). Each runs in its own interpreter; its output is printed and collected.
+elements up to 160), bench_transient.py (issue 12: ROSS's time response, the paper rotor's
+run-up, growth with elements). Each runs in its own interpreter; its output is printed and
+collected.
 """
 from __future__ import annotations
 
@@ -26,7 +28,8 @@ def main(argv=None):
     runs = [["bench_ross.py"],
             ["bench_scaling.py"] + (["--elements", "20,40,80,160"] if args.quick else []),
             ["bench_coldstart.py"],
-            ["bench_montecarlo.py", "--samples", str(samples)]]
+            ["bench_montecarlo.py", "--samples", str(samples)],
+            ["bench_transient.py"]]
     sections = []
     for run in runs:
         print(f"== {' '.join(run)}", flush=True)

@@ -291,6 +291,26 @@ class DesignSpec:
     separation_margin: float | None = None  # fraction, e.g. 0.15 for 15 %
     min_onset_speed: float | None = None  # rad/s, for minimize_power_loss
     robust: "RobustSpec | None" = None  # [design.robust]: tolerances, k
+    max_run_up_amplitude: "RunUpLimit | None" = None  # the run-up peak orbit radius limit
+
+
+@dataclass(frozen=True)
+class RunUpLimit:
+    """[design.constraints.max_run_up_amplitude]: the peak orbit radius at `node` during the
+    linear run-up start -> stop [rad/s] over `duration` [s] from rest, with the file's
+    unbalance, stays below `limit` [m] or below `clearance_fraction` times the gap's radial
+    clearance (one of the two). The max over time is smoothed by log-sum-exp with width
+    `smoothing` [m] (None: 1e-3 of the starting design's peak; docs/design.md)."""
+
+    node: int
+    position: float  # m
+    start: float  # rad/s
+    stop: float  # rad/s
+    duration: float  # s
+    limit: float | None = None  # m
+    clearance_fraction: float | None = None
+    smoothing: float | None = None  # m
+    steps_per_period: int = 16
 
 
 @dataclass(frozen=True)

@@ -237,7 +237,7 @@ def transient_response(model, duration, speed=None, run_up=None, initial="rest",
     law = contact_law(model) if contact is not False else None
     options = dict(unbalances=unbalances, gravity=gravity,
                    steps_per_period=steps_per_period, max_step=max_step,
-                   resolved_frequency=resolved_frequency)
+                   resolved_frequency=resolved_frequency, parameters=p)
     passes = [None] if law is None or contact == "auto" else [law]
     tf = probes = None
     for stage_law in passes:
@@ -437,8 +437,8 @@ class RunUpPeak:
 
 def run_up_peak_function(model, run_up, duration, node=None, position=None, smoothing=None,
                          samples=None, steps_per_period=DEFAULT_STEPS_PER_PERIOD,
-                         resolved_frequency=None, unbalances=None,
-                         gravity=None) -> RunUpPeak:
+                         resolved_frequency=None, unbalances=None, gravity=None,
+                         parameters=None) -> RunUpPeak:
     """The peak orbit radius at `node` (or the node at `position` [m]) during the run-up
     run_up = (start, stop) [rad/s] over `duration` [s] from rest, as a smooth, differentiable
     CasADi Function of the model's parameters p (the design constraint max_run_up_amplitude,
@@ -451,6 +451,8 @@ def run_up_peak_function(model, run_up, duration, node=None, position=None, smoo
     nominal sampled peak). Error bound (log-sum-exp): max r_k <= peak <= max r_k + tau ln K
     for K samples, so `peak <= limit` guarantees the sampled maximum stays below the limit.
     The contact law is not in the steps: a feasible design keeps the orbit inside the bore.
+    parameters: the design at which the grid (its floor: the lowest natural frequency there)
+    and the default smoothing are taken (default the model's nominal values).
     """
     profile = _profile(duration, None, run_up)
     problem = model.problem
@@ -466,14 +468,14 @@ def run_up_peak_function(model, run_up, duration, node=None, position=None, smoo
     times = np.linspace(0.0, duration, int(samples))
     tf = transient_function(model, profile, times, (node,), unbalances=unbalances,
                             gravity=gravity, steps_per_period=steps_per_period,
-                            resolved_frequency=resolved_frequency)
+                            resolved_frequency=resolved_frequency, parameters=parameters)
     p = ca.MX.sym("p", len(model.parameter_names))
     x0 = np.zeros(2 * tf.n_dof)
     probes = tf.probes(p, x0)
     x, y = tf.dense_responses(probes)
     if smoothing is None:
         nominal = ca.Function("radius", [p], [ca.sqrt(x * x + y * y)])
-        smoothing = 1e-3 * float(np.max(np.array(nominal(model.parameter_vector()))))
+        smoothing = 1e-3 * float(np.max(np.array(nominal(model.parameter_vector(parameters)))))
     tau = float(smoothing)
     r = ca.sqrt(x * x + y * y + (1e-9 * tau) ** 2)
     top = ca.mmax(r)  # the shift keeps exp() in range; the value does not depend on it

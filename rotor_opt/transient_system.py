@@ -222,7 +222,7 @@ def contact_frequency(model, law):
 
 def transient_function(model, profile, times, nodes, unbalances=(), gravity=0.0,
                        contact=None, steps_per_period=16, max_step=None,
-                       resolved_frequency=None, monitor=()) -> TransientFunction:
+                       resolved_frequency=None, monitor=(), parameters=None) -> TransientFunction:
     """The discretised transient (TransientFunction) of `model` under `profile`.
 
     nodes: response nodes; unbalances: rotor_opt.specs.Unbalance entries; gravity [m/s^2]
@@ -230,13 +230,14 @@ def transient_function(model, profile, times, nodes, unbalances=(), gravity=0.0,
     nodes whose x, y are probed (the confined ones are, with contact). Steps: 2 pi /
     (steps_per_period w_r(t)), w_r = max(w(t), resolved_frequency), resolved_frequency by
     default the lowest natural frequency and, with contact, the contact frequency; at most
-    max_step; equal steps at constant speed.
+    max_step; equal steps at constant speed. parameters: the design at which the lowest
+    natural frequency is taken (default the model's nominal values); the grid is fixed.
     """
     layout = real_layout(model)
     n = layout.n_dof
     tableau = timestepping.radau_iia(STAGES)
     if resolved_frequency is None:
-        resolved_frequency = lowest_frequency(model)
+        resolved_frequency = lowest_frequency(model, parameters)
         if contact is not None:
             resolved_frequency = max(resolved_frequency, contact_frequency(model, contact))
     floor = max(resolved_frequency, 2 * math.pi / profile.duration)

@@ -128,7 +128,7 @@ def test_constant_speed_equals_ross_time_response():
     """ROSS's run_time_response (lsim on 50 001 samples, stored) on the disc rotor at
     10 000 rpm from rest, at the disc (node 7) and a bearing (node 1). Both against the
     closed form of the same equations, errors in units of the run's peak orbit (the disc's):
-    ROSS's is stored (9.3e-8 of each node's own peak: its force is linear between samples);
+    ROSS's is stored (9.1e-8 of each node's own peak: its force is linear between samples);
     ours at 192 steps per revolution is 4e-7 (disc) and 7e-7 (bearing) measured: the modes
     above ~200 000 rad/s, rung by the force switched on at t = 0, are damped by the L-stable
     scheme instead of followed (at the bearing node they are 4e-5 of its small orbit at 96

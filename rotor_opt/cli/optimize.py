@@ -173,6 +173,11 @@ def _require_verified(result):
     passed off as the answer."""
     from ..errors import ConvergenceError
 
+    if not result.checks.get("run_up_within_limit", True):
+        raise ConvergenceError(
+            "the optimum fails its run-up re-check: re-simulated, the peak orbit radius "
+            f"{result.checks['run_up_peak_m']:.6g} m exceeds the limit "
+            f"{result.checks['run_up_limit_m']:.6g} m; it is not a valid design")
     if not result.verified:
         raise ConvergenceError(
             "the optimum fails its re-checks after "

@@ -6,7 +6,7 @@ import argparse
 import math
 
 from . import common
-from ..errors import OptionError
+from ..errors import OptionError, ProblemError
 
 MAX_DURATION = 100.0  # s: a longer run is hours of steps at any rotor speed worth simulating
 
@@ -109,9 +109,10 @@ def run(args):
     initial = parse_kick(args.kick, model) if args.kick else args.initial
     forcing = problem.unbalances if not args.kick else ()
     if not (problem.analysis.response_nodes or forcing or args.kick):
-        raise OptionError("--kick", f"{problem.source} has no analysis.response_positions "
-                                    "and no [[unbalance]]: nothing to report; give "
-                                    "analysis.response_positions or --kick")
+        raise ProblemError(problem.source, "unbalance", "none given, and no "
+                           "analysis.response_positions: nothing drives the rotor and nothing "
+                           "is reported; add an [[unbalance]] or give --kick NODE=AMPLITUDE "
+                           "(a free decay)")
     speeds = [speed] if run_up is None else list(run_up)
     common.check_speed_range(model, speeds)
     times = None

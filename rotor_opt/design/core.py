@@ -2,7 +2,6 @@
 restarted on a mode switch (rotor_opt.design)."""
 from __future__ import annotations
 
-import itertools
 import time
 
 import numpy as np
@@ -153,4 +152,5 @@ def _verify_band(problem, model, spec, result, tracked, state, log, clock):
     return DesignResult(**{**result.__dict__, "checks": checks,
                            "initial_variables": first.initial_variables,
                            "initial_objective": first.initial_objective,
-                           "verified": switch is None})
+                           "verified": switch is None
+                           and checks.get("run_up_within_limit", True)})

@@ -11,6 +11,7 @@ import numpy as np
 from ..errors import ConvergenceError, ProblemError
 from ..units import rpm
 from .blocks import Blocks, eigen_block
+from .result import RUN_UP_HESSIAN
 from .robust import eigen_sigmas, gap_quantile, tolerance_parameters
 from .result import (ACTIVE_TOLERANCE, IPOPT_OPTIONS, ActiveConstraint, DesignResult,
                      InfeasibleDesign)
@@ -139,6 +140,22 @@ def solve_nlp(problem, model, spec, start, state, log, clock):
                                        + 2 * math.pi * re) / scale)
             # d g / d min_log_dec = sign Im / |Im0|, at the optimum's Im (not the start's)
             limits.append((name, spec.min_log_dec, "", sign * im / scale))
+    run_up = spec.max_run_up_amplitude
+    if run_up is not None:
+        # the smooth run-up peak through the whole fixed-grid integration (design.run_up),
+        # scaled by the limit at the start
+        from .run_up import limit_value
+
+        scale = limit_value(model, run_up, start)
+        bound = limit_value(model, run_up, p)
+        blocks.at_most_zero("max_run_up_amplitude",
+                            (state["run_up_peak"].function(p) - bound) / scale)
+        if run_up.limit is not None:
+            limits.append(("max_run_up_amplitude", run_up.limit, "m", -1 / scale))
+        else:  # d g / d fraction = -clearance(p) / scale, at the optimum's clearance
+            limits.append(("max_run_up_amplitude (fraction of the clearance)",
+                           run_up.clearance_fraction, "", -(bound / run_up.clearance_fraction)
+                           / scale))
     margin = spec.separation_margin
     for k, (eigenvalue, vector, speed, side) in enumerate(state.get("criticals", ())):
         re, im, w = eigen_block(model, blocks, f"critical{k}", p, eigenvalue, vector, speed,
@@ -157,6 +174,10 @@ def solve_nlp(problem, model, spec, start, state, log, clock):
     g = ca.vertcat(*blocks.g)
     nlp = {"x": x, "f": objective, "g": g}
     options = dict(IPOPT_OPTIONS)
+    if run_up is not None:
+        # second derivatives through thousands of integration steps cost far more than the
+        # iterations they save (design.run_up; docs/design.md)
+        options["ipopt.hessian_approximation"] = RUN_UP_HESSIAN
     if tolerances:
         # the robust terms hold a symbolic linear solve per eigen block: its second
         # derivatives are left to IPOPT's quasi-Newton approximation

@@ -31,6 +31,9 @@ MAX_MODE_RESTARTS = 3
 # Bands: at most this many critical speeds have both sides of the operating speed tried (2^n
 # solves); beyond it only the start's side (said in the result).
 MAX_BAND_CRITICALS = 4
+# IPOPT's Hessian with a run-up constraint (design.run_up): "exact" differentiates the
+# integration twice, "limited-memory" (L-BFGS) only once (docs/design.md: measured).
+RUN_UP_HESSIAN = "limited-memory"
 
 
 class InfeasibleDesign(RotorOptError):

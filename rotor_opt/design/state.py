@@ -6,7 +6,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, ProblemError
 from ..units import rpm
-from .result import (LOG_DEC_RANGE, MAX_MODE_RESTARTS, SWITCH_TOLERANCE, UNBALANCE_WHIRLS,
+from .result import (LOG_DEC_RANGE, SWITCH_TOLERANCE, UNBALANCE_WHIRLS,
                      DesignResult)
 
 
@@ -25,8 +25,6 @@ def operating_mode(model, speed, p):
 
 def initial_state(model, spec, p):
     """Numeric eigen data at the starting design: onset, operating mode, critical speeds."""
-    from ..campbell import campbell
-    from ..modal import modal_analysis
     from ..stability import stability_map
 
     start, stop, count = spec.speed_range
@@ -55,6 +53,10 @@ def initial_state(model, spec, p):
         state["criticals"] = [(value, vector, speed,
                                "below" if speed < spec.operating_speed else "above")
                               for value, vector, speed in excited_critical_modes(model, spec, p)]
+    if spec.max_run_up_amplitude is not None:  # the run-up's Function, its grid fixed here
+        from .run_up import run_up_peak
+
+        state["run_up_peak"] = run_up_peak(model, spec, p)
     return state
 
 
@@ -135,6 +137,8 @@ def state_after_switch(model, spec, design, tracked, switch, previous):
             if all(abs(speed / other - 1) > 1e-4 for other in known):
                 side = "below" if speed < spec.operating_speed else "above"
                 state["criticals"].append((value, vector, speed, side))
+    if "run_up_peak" in previous:
+        state["run_up_peak"] = previous["run_up_peak"]
     return state
 
 
@@ -188,6 +192,10 @@ def recheck(model, spec, result, design):
         checks["critical_speeds_rpm"] = [rpm(w) for w in excited]
         checks["min_separation_percent"] = min(
             (100 * abs(w / spec.operating_speed - 1) for w in excited), default=None)
+    if spec.max_run_up_amplitude is not None:
+        from .run_up import recheck_run_up
+
+        checks.update(recheck_run_up(model, spec, design))
     if model.gap_function is not None:
         state = model.gap_state(spec.operating_speed, design)
         checks["gap_temperature_K"] = state["gap_temperature"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 import dataclasses
 
 from ..errors import ProblemError
-from ..specs import DesignSpec, DesignVariable, RobustSpec, Tolerance
+from ..specs import DesignSpec, DesignVariable, RobustSpec, RunUpLimit, Tolerance
 from .tables import parse_speed_range
 
 OBJECTIVES = ("maximize_onset_speed", "minimize_power_loss", "minimize_gap_temperature",
@@ -92,6 +92,7 @@ def read_design(root, problem, locate):
             min_onset_speed=limits.quantity("min_onset_speed", "speed", positive=True))
         margin = limits.quantity("separation_margin_percent", "dimensionless", nonnegative=True)
         constraints["separation_margin"] = None if margin is None else margin / 100
+        constraints["max_run_up_amplitude"] = _run_up_limit(limits, problem, locate)
         limits.finish()
     robust = _robust(table.table("robust"), variables)
     table.finish()
@@ -102,6 +103,62 @@ def read_design(root, problem, locate):
         raise ProblemError(table.source, "design.objective",
                            f"{spec.objective} needs a [[confinement]] (the gap's state)")
     return dataclasses.replace(problem, extra=dict(problem.extra, design=spec))
+
+
+MAX_RUN_UP_DURATION = 100.0  # s, as `rotor-opt transient --duration`
+
+
+def _run_up_limit(limits, problem, locate):
+    """[design.constraints.max_run_up_amplitude] (None without it): position (a node),
+    run_up = [start, stop] (speeds), duration, limit (a length) or clearance_fraction (of the
+    gap's clearance, needs a [[confinement]]), optional smoothing (a length) and
+    steps_per_period (Radau steps per revolution, default 16)."""
+    from ..units import UnitError, to_si
+
+    if not limits.has("max_run_up_amplitude"):
+        return None
+    if not isinstance(limits.data["max_run_up_amplitude"], dict):
+        raise ProblemError(limits.source, limits.where("max_run_up_amplitude"),
+                           "must be a table with position, run_up, duration and limit or "
+                           "clearance_fraction (docs/problem-format.md)")
+    table = limits.table("max_run_up_amplitude")
+    node, position = locate(table, "position")
+    speeds = table.raw("run_up", required=True)
+    key = table.where("run_up")
+    if not (isinstance(speeds, list) and len(speeds) == 2):
+        raise ProblemError(table.source, key, "must be [start, stop], e.g. ['0 rpm', "
+                           "'30000 rpm'] (stop below start: a coast-down)")
+    try:
+        start, stop = (to_si(value, "speed") for value in speeds)
+    except UnitError as exc:
+        raise ProblemError(table.source, key, str(exc)) from None
+    if not (start >= 0 and stop >= 0) or start == stop:
+        raise ProblemError(table.source, key, "needs two different speeds >= 0")
+    duration = table.quantity("duration", "time", required=True, positive=True)
+    if duration > MAX_RUN_UP_DURATION:
+        raise ProblemError(table.source, table.where("duration"),
+                           f"must be at most {MAX_RUN_UP_DURATION:g} s")
+    limit = table.quantity("limit", "length", positive=True)
+    fraction = table.quantity("clearance_fraction", "dimensionless", positive=True)
+    if (limit is None) == (fraction is None):
+        raise ProblemError(table.source, table.key, "give either limit (a length) or "
+                           "clearance_fraction (of the gap's radial clearance), one of them")
+    if fraction is not None:
+        if not problem.confinements:
+            raise ProblemError(table.source, table.where("clearance_fraction"),
+                               "needs a [[confinement]] (its clearance); give limit instead")
+        if fraction > 1:
+            raise ProblemError(table.source, table.where("clearance_fraction"),
+                               f"must lie in (0, 1] (beyond 1 the rotor rubs), got {fraction:g}")
+    smoothing = table.quantity("smoothing", "length", positive=True)
+    steps = table.integer("steps_per_period", default=16, minimum=4, maximum=256)
+    table.finish()
+    if not problem.unbalances:
+        raise ProblemError(table.source, table.key, "needs an [[unbalance]]: the run-up is "
+                           "driven by the file's unbalance")
+    return RunUpLimit(node=node, position=position, start=start, stop=stop, duration=duration,
+                      limit=limit, clearance_fraction=fraction, smoothing=smoothing,
+                      steps_per_period=steps)
 
 
 def _display_unit(value):
