@@ -220,3 +220,42 @@ def complex_stage_matrix(tableau, h, stages):
                 values += [p_value, p_value, q_value, -q_value]
     n = 2 * first["M"].size1() * s
     return ca.SX.triplet(rows, cols, ca.vertcat(*values), n, n)
+
+
+def sparse_linear_run(tableau, h, M, D, S, stage_forces, x0):
+    """Equal steps h of the linear system M a + D v + S q = f (constant sparse or dense
+    matrices), stepped with a sparse LU of the stage matrix: per step one banded solve of
+    J A = F_k - L x_k (the stage equations above, DOF-major) and the step's end
+    q1 = q + h v + h^2 sum_k (a a)_sk A_k, v1 = v + h sum_k a_sk A_k. The cost is linear in
+    the DOFs where the dense linear map of the whole step (rotor_opt.transient_system
+    .constant_speed_run) is quadratic to form and apply.
+
+    stage_forces: (s N, steps) DOF-major stage forces f(t_k + c_i h); x0 = [q0; v0].
+    Returns (x, a): the states (2 N, steps + 1) and the accelerations at the step ends
+    (N, steps; the last stage's, c_s = 1)."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import splu
+
+    a, c = tableau.a, tableau.c
+    a2 = a @ a
+    s = tableau.stages
+    M, D, S = (sp.csr_matrix(X) for X in (M, D, S))
+    n = M.shape[0]
+    J = sp.kron(M, sp.identity(s)) + h * sp.kron(D, a) + h ** 2 * sp.kron(S, a2)
+    L_q = sp.kron(S, np.ones((s, 1)))
+    L_v = sp.kron(D, np.ones((s, 1))) + h * sp.kron(S, c[:, None])
+    lu = splu(sp.csc_matrix(J))
+    particular = lu.solve(np.asarray(stage_forces, dtype=float))
+    steps = particular.shape[1]
+    x = np.empty((2 * n, steps + 1))
+    accelerations = np.empty((n, steps))
+    x[:, 0] = x0
+    L_q, L_v = sp.csr_matrix(L_q), sp.csr_matrix(L_v)
+    end_q, end_v = h ** 2 * a2[-1], h * a[-1]
+    for k in range(steps):
+        q, v = x[:n, k], x[n:, k]
+        stages = (particular[:, k] - lu.solve(L_q @ q + L_v @ v)).reshape(n, s)
+        x[:n, k + 1] = q + h * v + stages @ end_q
+        x[n:, k + 1] = v + stages @ end_v
+        accelerations[:, k] = stages[:, -1]
+    return x, accelerations

@@ -40,6 +40,10 @@ CONTACT_NEWTON_TOLERANCE = 1e-12  # scaled stage residual: accelerations / the s
 # CasADi's sparse QR, remembering its last factorisations (by matrix values): the same
 # stage matrix (constant speed) or the sensitivity solves of a step reuse one factorisation.
 LINEAR_SOLVER = ("qr", {"cache": 2})
+# Above this many real DOFs a constant-speed run steps with a sparse LU of the stage matrix
+# (linear in the DOFs) instead of forming the dense map of the step (quadratic, and cubic
+# to form); benchmarks/bench_transient.py, part 4.
+DENSE_MAP_DOFS = 120
 NAMES = ("M", "C", "G", "K", "Cr")
 
 
@@ -200,15 +204,39 @@ def lowest_frequency(model, parameters=None):
     as a rigid body first (its flexible modes are the stiff ones the scheme damps out)."""
     import scipy.linalg
 
-    matrices = real_numeric(model, model.matrices(0.0, parameters))
-    K = 0.5 * (matrices["K"] + matrices["K"].T)
-    M = 0.5 * (matrices["M"] + matrices["M"].T)
+    matrices = model.matrices(0.0, parameters)
+    if model.form == "complex":  # real K, M: their real embedding (kron I_2) repeats each
+        dense = matrices.dense()  # eigenvalue, so the complex-form ones are enough
+        K, M = (np.asarray(getattr(dense, name), dtype=float) for name in ("K", "M"))
+    else:
+        real = real_numeric(model, matrices)
+        K, M = real["K"], real["M"]
+    K, M = 0.5 * (K + K.T), 0.5 * (M + M.T)
+    if real_layout(model).n_dof > DENSE_MAP_DOFS:  # the same test by Lanczos: linear in the
+        return _sparse_lowest_frequency(K, M)  # DOFs, not cubic
     stiffness = np.linalg.eigvalsh(K)
     rigid = int(np.sum(np.abs(stiffness) <= 1e-10 * np.abs(stiffness).max()))
     if rigid:
         return 0.0
     values = scipy.linalg.eigh(K, M, eigvals_only=True)
     return float(np.sqrt(max(values[0], 0.0)))
+
+
+def _sparse_lowest_frequency(K, M):
+    """lowest_frequency on sparse K, M (symmetric, K positive semi-definite): the largest
+    eigenvalue of K by Lanczos, its smallest by shift-invert just below zero (the rigid-body
+    test), then the lowest of (K, M) by shift-invert at zero."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import eigsh
+
+    K, M = sp.csc_matrix(K), sp.csc_matrix(M)
+    largest = float(eigsh(K, k=1, which="LA", return_eigenvectors=False)[0])
+    smallest = float(eigsh(K, k=1, sigma=-1e-6 * largest, which="LM",
+                           return_eigenvectors=False)[0])
+    if abs(smallest) <= 1e-10 * largest:
+        return 0.0
+    lowest = float(eigsh(K, k=1, M=M, sigma=0.0, which="LM", return_eigenvectors=False)[0])
+    return float(np.sqrt(max(lowest, 0.0)))
 
 
 def contact_frequency(model, law):
@@ -475,39 +503,56 @@ def constant_speed_run(tf, parameters=None, x0=None):
     p = model.parameter_vector(parameters)
     real = real_numeric(model, model.matrices(w, p))  # ConvergenceError when not accepted
     M, D, S = real["M"], real["C"] + w * real["G"], real["K"] + w * real["Cr"]
-    a, c = tableau.a, tableau.c
-    a2 = a @ a
-    J = np.kron(M, np.eye(s)) + h * np.kron(D, a) + h ** 2 * np.kron(S, a2)
-    L = np.hstack([np.kron(S, np.ones((s, 1))),
-                   np.kron(D, np.ones((s, 1))) + h * np.kron(S, c[:, None])])
-    lu = scipy.linalg.lu_factor(J)
+    constant = gravity_force(model, layout, p, tf.gravity)
     steps = len(tf.grid) - 1
     starts = tf.grid[:-1]
     forces = np.zeros((s * n, steps))
-    constant = gravity_force(model, layout, p, tf.gravity)
     for i in range(s):
         forces[i::s, :] = _numeric_forces(layout, tf.unbalances, tf.profile,
-                                          starts + c[i] * h)[:, :] + constant[:, None]
-    JF = scipy.linalg.lu_solve(lu, forces)
+                                          starts + tableau.c[i] * h) + constant[:, None]
+    start = np.zeros(2 * n) if x0 is None else np.asarray(x0, dtype=float)
+    if n > DENSE_MAP_DOFS:
+        x, stage_end = timestepping.sparse_linear_run(tableau, h, M, D, S, forces, start)
+        return _probes_of(tf, layout, x, stage_end, M, D, S, constant)
+    a, c = tableau.a, tableau.c
+    a2 = a @ a
+    J = _kron(M, np.eye(s)) + h * _kron(D, a) + h ** 2 * _kron(S, a2)
+    L = np.hstack([_kron(S, np.ones((s, 1))),
+                   _kron(D, np.ones((s, 1))) + h * _kron(S, c[:, None])])
+    lu = scipy.linalg.lu_factor(J)
+    # J^-1 F through the few DOFs the forces act on (the unbalance nodes; all with gravity)
+    loaded = np.flatnonzero(np.any(forces != 0.0, axis=1))
+    JF = scipy.linalg.lu_solve(lu, np.eye(s * n)[:, loaded]) @ forces[loaded]
     JL = scipy.linalg.lu_solve(lu, L)
-    # the step's end from the stage accelerations: q1 = q + h v + h^2 sum (a a)_sk A_k,
-    # v1 = v + h sum a_sk A_k
-    end_q = np.zeros((n, s * n))
-    end_v = np.zeros((n, s * n))
-    for k in range(s):
-        end_q[:, k::s] = h ** 2 * a2[-1, k] * np.eye(n)
-        end_v[:, k::s] = h * a[-1, k] * np.eye(n)
-    Q = np.vstack([end_q, end_v])
+
+    def step_end(stages):  # Q A: q1 - q - h v = h^2 sum_k (a a)_sk A_k, v1 - v = h sum a_sk A_k
+        return np.vstack([h ** 2 * sum(a2[-1, k] * stages[k::s] for k in range(s)),
+                          h * sum(a[-1, k] * stages[k::s] for k in range(s))])
     P = np.block([[np.eye(n), h * np.eye(n)], [np.zeros((n, n)), np.eye(n)]])
-    Phi = P - Q @ JL
-    Gamma = Q @ JF
+    Phi = P - step_end(JL)
+    Gamma = step_end(JF)
     x = np.zeros((2 * n, steps + 1))
-    x[:, 0] = 0.0 if x0 is None else np.asarray(x0, dtype=float)
+    x[:, 0] = start
     for k in range(steps):
         x[:, k + 1] = Phi @ x[:, k] + Gamma[:, k]
     stage_end = slice(s - 1, s * n, s)
+    return _probes_of(tf, layout, x, JF[stage_end] - JL[stage_end] @ x[:, :-1], M, D,
+                      S, constant)
+
+
+def _kron(A, B):
+    """np.kron of 2-D arrays by broadcasting (several times quicker for these sizes)."""
+    return (A[:, None, :, None] * B[None, :, None, :]).reshape(A.shape[0] * B.shape[0],
+                                                             A.shape[1] * B.shape[1])
+
+
+def _probes_of(tf, layout, x, end_accelerations, M, D, S, constant):
+    """The probes (constant_speed_run) from the states x (2 N, steps + 1) and the step-end
+    accelerations (N, steps); the acceleration at t = 0 from the equation of motion."""
+    n = layout.n_dof
+    steps = x.shape[1] - 1
     accelerations = np.empty((n, steps + 1))
-    accelerations[:, 1:] = JF[stage_end] - JL[stage_end] @ x[:, :-1]
+    accelerations[:, 1:] = end_accelerations
     f0 = _numeric_forces(layout, tf.unbalances, tf.profile, np.array([0.0]))[:, 0] + constant
     accelerations[:, 0] = np.linalg.solve(M, f0 - D @ x[n:, 0] - S @ x[:n, 0])
     dofs = [d for node in tf.monitored for d in layout.displacement(node)]

@@ -20,8 +20,9 @@ from rotor_opt.errors import ProblemError
 from rotor_opt.response import unbalance_force
 from rotor_opt.timestepping import dense_output_weights, radau_iia, stability_function
 from rotor_opt.transient import Kick, run_up_peak_function, transient_response
-from rotor_opt.transient_system import (SpeedProfile, constant_speed_run, real_layout,
-                                        real_numeric, transient_function)
+from rotor_opt.io.problem import read_toml
+from rotor_opt.transient_system import (DENSE_MAP_DOFS, SpeedProfile, constant_speed_run,
+                                        real_layout, real_numeric, transient_function)
 
 DATA = Path(__file__).resolve().parent / "data"
 ROOT = Path(__file__).resolve().parent.parent
@@ -85,12 +86,18 @@ def test_constant_speed_from_rest_converges_to_the_steady_orbit():
     assert error > 0  # a computed history, not the steady formula
 
 
-def test_constant_speed_linear_map_equals_the_step_function():
-    """The numeric linear map of a constant-speed run (constant_speed_run) and the CasADi
-    step Function are the same scheme on the same grid: equal to round-off (1e-12 of the
-    peak; measured 1.5e-12 on the 168-state disc rotor)."""
-    problem = ro.load_problem(ro.shipped_problem("disc_rotor"))
+@pytest.mark.parametrize("elements", [20, 40])
+def test_constant_speed_linear_map_equals_the_step_function(elements):
+    """The numeric linear map of a constant-speed run (constant_speed_run: the dense map of
+    the step for the 84 real DOFs of 20 elements, the sparse LU steps of
+    timestepping.sparse_linear_run for the 164 of 40, above DENSE_MAP_DOFS) and the CasADi
+    step Function are the same scheme on the same grid: equal to round-off (1e-11 of the
+    peak)."""
+    data = read_toml(ro.shipped_problem("disc_rotor"))
+    data["shaft"][0]["elements"] = elements
+    problem = ro.problem_from_dict(data)
     model = ro.build_model(problem)
+    assert (real_layout(model).n_dof > DENSE_MAP_DOFS) == (elements == 40)
     speed = ro.rad_s(10000.0)
     profile = SpeedProfile(speed, speed, 0.01)
     tf = transient_function(model, profile, np.linspace(0, 0.01, 101), (7,),
