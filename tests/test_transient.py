@@ -525,3 +525,38 @@ def test_cli_rejects_bad_options(args, message):
     run = run_cli("transient", "problems/disc_rotor.toml", *args)
     assert run.returncode == 2
     assert message in run.stderr.strip().splitlines()[-1]  # after argparse's usage, if any
+
+
+FORCED = [p.stem for p in sorted((ROOT / "problems").glob("*.toml"))
+          if "[[unbalance]]" in p.read_text()]
+
+
+@pytest.mark.parametrize("name", FORCED)
+def test_issue_commands_run_on_the_shipped_problems(name, tmp_path):
+    """The issue's first command on every shipped problem with an unbalance, from another
+    directory (paths as given): exit 0, the JSON's histories, no progress on stderr with
+    --json."""
+    run = subprocess.run([sys.executable, "-m", "rotor_opt.cli", "transient",
+                          str(ROOT / "problems" / f"{name}.toml"), "--speed", "10000",
+                          "--duration", "0.05", "--json"], capture_output=True, text=True,
+                         cwd=tmp_path, timeout=300)
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["speeds_rpm"][0] == pytest.approx(10000.0, rel=1e-12)
+    assert all(r["peak_radius_m"] > 0 for r in data["responses"])
+    assert "transient:" not in run.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", FORCED)
+@pytest.mark.parametrize("args", [("--run-up", "0:30000", "--duration", "0.5"),
+                                  ("--run-up", "30000:0", "--duration", "2", "--out", "t.csv",
+                                   "--plot", "t.png")])
+def test_issue_run_up_commands_run_on_the_shipped_problems(name, args, tmp_path):
+    run = subprocess.run([sys.executable, "-m", "rotor_opt.cli", "transient",
+                          str(ROOT / "problems" / f"{name}.toml"), *args], capture_output=True,
+                         text=True, cwd=tmp_path, timeout=600)
+    assert run.returncode == 0, run.stderr
+    assert "peak radius um" in run.stdout
+    if "--out" in args:
+        assert (tmp_path / "t.csv").stat().st_size > 0 and (tmp_path / "t.png").stat().st_size
