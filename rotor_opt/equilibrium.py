@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import ConvergenceError
+from .specs import STANDARD_GRAVITY
 
 EQUILIBRIUM_TOLERANCE = 1e-12  # |K u - f_g - F0| / (|f_g| + |K| |u|), infinity norms
 EQUILIBRIUM_ITERATIONS = 50
@@ -63,7 +64,9 @@ def solve_equilibrium(problem, structure, fluid, state_function, layout, element
                                "(analysis.speed) is not accepted")
     dry = structure(speed=speed, p=nominal)
     stiffness = np.array(dry["K"]) + speed * np.array(dry["Cr"])
-    load = gravity_load(np.array(dry["M"]), layout, problem.analysis.gravity)
+    gravity = problem.analysis.gravity
+    gravity = STANDARD_GRAVITY if gravity is None else gravity  # not given: a horizontal rotor
+    load = gravity_load(np.array(dry["M"]), layout, gravity)
     displacement = np.linalg.solve(stiffness, load)
     gap = dict(speed=speed, p=nominal, density=density, viscosity=viscosity, friction=friction,
                reynolds=reynolds)
@@ -73,7 +76,7 @@ def solve_equilibrium(problem, structure, fluid, state_function, layout, element
         if eps.max() >= 1:
             raise ConvergenceError(
                 f"static equilibrium: the rotor reaches the bore (eps {eps.max():.3g} >= 1) "
-                f"under gravity {problem.analysis.gravity:g} m/s^2 and magnetic pull "
+                f"under gravity {gravity:g} m/s^2 and magnetic pull "
                 f"{confinement.magnetic_pull:g} N/m")
         out = fluid(eccentricity=eps, eccentricity_angle=angle, **gap)
         residual = stiffness @ displacement - load - np.array(out["static_force"]).ravel()

@@ -126,6 +126,9 @@ class Unbalance:
     phase: float = 0.0  # rad
 
 
+STANDARD_GRAVITY = 9.80665  # m/s^2 (CGPM 1901)
+
+
 @dataclass(frozen=True)
 class Analysis:
     """Defaults of the analyses (the [analysis] table): speed and speed grid [rad/s], response
@@ -135,9 +138,11 @@ class Analysis:
     response_nodes: tuple[int, ...] = ()
     # (minimum, maximum continuous) operating speed [rad/s] (API 684); None: the speed alone
     operating_range: tuple[float, float] | None = None
-    # gravitational acceleration [m/s^2] along -y, the load of the static equilibrium of an
-    # eccentric gap (Confinement.equilibrium)
-    gravity: float = 9.80665
+    # gravitational acceleration [m/s^2] along -y; None: not given, which the static
+    # equilibrium of an eccentric gap reads as standard gravity (a horizontal rotor: it asked
+    # for its sag) and a transient as none (its gravity load is opt-in: a vertical spindle
+    # has none); see docs/problem-format.md
+    gravity: float | None = None
 
 
 @dataclass(frozen=True)
@@ -262,6 +267,26 @@ class Confinement:
 
 
 @dataclass(frozen=True)
+class RubSpec:
+    """The [rub] table: the penalty contact law at the confined nodes (rotor_opt.contact).
+
+    Defaults: 1e7 N/m per node (of the order of a steel rotor pressed on an aluminium bore over
+    a few mm of contact line; stiffer values only shorten the contact and the time steps),
+    100 N s/m (a damping ratio ~0.08 on the 0.038 kg per node of the paper rotor's disc),
+    Coulomb friction 0.2 (dry steel on aluminium or steel with an oxide film, 0.1-0.3 in rub
+    studies), smoothing of the penetration clearance / 1000, of the sliding sign 1 mm/s.
+    """
+
+    contact_stiffness: float = 1.0e7  # N/m per confined node
+    contact_damping: float = 100.0  # N s/m per confined node
+    friction_coefficient: float = 0.2
+    penetration_smoothing: float | None = None  # m; None: clearance * DEFAULT_SMOOTHING_FRACTION
+    sliding_velocity_smoothing: float = 1.0e-3  # m/s
+
+    DEFAULT_SMOOTHING_FRACTION = 1.0e-3
+
+
+@dataclass(frozen=True)
 class DesignVariable:
     """A design variable: one value tied to one or more numeric fields ('<name>.<field>')."""
 
@@ -289,6 +314,26 @@ class DesignSpec:
     separation_margin: float | None = None  # fraction, e.g. 0.15 for 15 %
     min_onset_speed: float | None = None  # rad/s, for minimize_power_loss
     robust: "RobustSpec | None" = None  # [design.robust]: tolerances, k
+    max_run_up_amplitude: "RunUpLimit | None" = None  # the run-up peak orbit radius limit
+
+
+@dataclass(frozen=True)
+class RunUpLimit:
+    """[design.constraints.max_run_up_amplitude]: the peak orbit radius at `node` during the
+    linear run-up start -> stop [rad/s] over `duration` [s] from rest, with the file's
+    unbalance, stays below `limit` [m] or below `clearance_fraction` times the gap's radial
+    clearance (one of the two). The max over time is smoothed by log-sum-exp with width
+    `smoothing` [m] (None: 1e-3 of the starting design's peak; docs/design.md)."""
+
+    node: int
+    position: float  # m
+    start: float  # rad/s
+    stop: float  # rad/s
+    duration: float  # s
+    limit: float | None = None  # m
+    clearance_fraction: float | None = None
+    smoothing: float | None = None  # m
+    steps_per_period: int = 16
 
 
 @dataclass(frozen=True)
