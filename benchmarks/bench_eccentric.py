@@ -18,20 +18,13 @@ for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import dataclasses  # noqa: E402
-import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 import rotor_opt as ro  # noqa: E402
+from timing import best_of  # noqa: E402
 
 
-def best(function, repeat):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main():
@@ -50,10 +43,10 @@ def main():
     rows = {}
     for name, case in cases.items():
         model = ro.build_model(case)
-        rows[name] = (best(lambda: ro.build_model(case), args.repeat),
-                      best(lambda: model.matrices(speed), args.repeat),
-                      best(lambda: ro.modal_analysis(model, speed), args.repeat),
-                      best(lambda: ro.campbell(model, speeds, n_modes=2), args.repeat))
+        rows[name] = (best_of(lambda: ro.build_model(case), args.repeat),
+                      best_of(lambda: model.matrices(speed), args.repeat),
+                      best_of(lambda: ro.modal_analysis(model, speed), args.repeat),
+                      best_of(lambda: ro.campbell(model, speeds, n_modes=2), args.repeat))
     base = rows["concentric"]
     print(f"{problem.name}: best of {args.repeat}, seconds (ratio to the concentric model)")
     print(f"{'':>12} {'build':>16} {'matrices':>16} {'modes':>16} {'campbell 31':>16}")

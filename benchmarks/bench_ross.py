@@ -36,6 +36,7 @@ import time
 import numpy as np
 
 import rotor_opt as ro
+from timing import best_of
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 N_COMPARE = 8  # lowest rotor_opt modes compared (forward and backward)
@@ -43,13 +44,6 @@ CAMPBELL_SPEEDS = 50
 CAMPBELL_MODES = 6  # per whirl direction in rotor_opt; ROSS gets 2 x this many frequencies
 
 
-def _best(function, repeat):
-    best = math.inf
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def _cpu(function):
@@ -110,16 +104,16 @@ def compare(problem, rs, repeat=5):
     # one repetition of every contender, not all repetitions of one.
     t_ours = t_ours_nocrit = t_ross = c_ours = c_ross = math.inf
     for _ in range(repeat):
-        t_ours = min(t_ours, _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES),
+        t_ours = min(t_ours, best_of(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES),
                                    1))
-        t_ours_nocrit = min(t_ours_nocrit, _best(lambda: ro.campbell(
+        t_ours_nocrit = min(t_ours_nocrit, best_of(lambda: ro.campbell(
             model, speeds, n_modes=CAMPBELL_MODES, critical=False), 1))
-        t_ross = min(t_ross, _best(lambda: rotor.run_campbell(
+        t_ross = min(t_ross, best_of(lambda: rotor.run_campbell(
             speeds, frequencies=2 * CAMPBELL_MODES), 1))
         c_ours = min(c_ours, _cpu(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES)))
         c_ross = min(c_ross, _cpu(lambda: rotor.run_campbell(
             speeds, frequencies=2 * CAMPBELL_MODES)))
-    t_dense = _best(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES, critical=False,
+    t_dense = best_of(lambda: ro.campbell(model, speeds, n_modes=CAMPBELL_MODES, critical=False,
                                         method="dense"), 1)
     # Campbell frequencies side by side: every rotor_opt branch value against the nearest of
     # ROSS's at the same speed (ROSS asked for 4 more, for its axial / torsional modes).

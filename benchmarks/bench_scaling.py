@@ -22,13 +22,13 @@ import argparse
 import copy
 import pathlib
 import sys
-import time
 import tomllib
 
 import numpy as np
 
 import rotor_opt as ro
 from rotor_opt.modal import eigen_solve
+from timing import best_of
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SPARSE_MODES = 12
@@ -56,13 +56,6 @@ def sparse_lowest(matrices, k=SPARSE_MODES):
     return values, vectors[:n]
 
 
-def best(function, repeat):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def fit_exponent(n, t):
@@ -83,11 +76,11 @@ def main(argv=None):
     for n in counts:
         model = model_with(n)
         repeat = 5 if n <= 80 else 2
-        t_dense = best(lambda: ro.modal_analysis(model, speed), repeat)
+        t_dense = best_of(lambda: ro.modal_analysis(model, speed), repeat)
         matrices = model.matrices(speed)
-        t_eig = best(lambda: eigen_solve(matrices), repeat)
-        t_sparse = best(lambda: sparse_lowest(model.matrices(speed)), repeat)
-        t_campbell = best(lambda: ro.campbell(model, campbell_speeds, 6, critical=False),
+        t_eig = best_of(lambda: eigen_solve(matrices), repeat)
+        t_sparse = best_of(lambda: sparse_lowest(model.matrices(speed)), repeat)
+        t_campbell = best_of(lambda: ro.campbell(model, campbell_speeds, 6, critical=False),
                           repeat) / CAMPBELL_SPEEDS
         dense_values = np.sort_complex(eigen_solve(matrices)[0])
         lowest = sorted(dense_values, key=abs)[:SPARSE_MODES]

@@ -33,18 +33,11 @@ import scipy.integrate
 import rotor_opt as ro
 from rotor_opt.transient import run_up_peak_function, transient_response
 from rotor_opt.transient_system import real_layout, real_numeric
+from timing import best_of
 
 HERE = pathlib.Path(__file__).resolve().parent
 
 
-def best_of(function, repeat=5):
-    """The shortest of `repeat` wall times of function() [s]."""
-    best = math.inf
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def dop853(model, speed, times, node):
