@@ -3,6 +3,7 @@ micro rotors in a moderate annular gap.
 
 The curated public API. Plot functions live beside the analyses and import matplotlib lazily.
 """
+# ruff: noqa: E402 - the BLAS thread defaults below must be set before numpy is imported
 import os as _os
 import sys as _sys
 

@@ -26,7 +26,6 @@ KINDS = {
     "speed": ("1 / [time]", "rad / s"),
     "unbalance": ("[mass] * [length]", "kg * m"),
     "angle": ("", "rad"),
-    "acceleration": ("[length] / [time] ** 2", "m / s ** 2"),
     "temperature": ("[temperature]", "K"),
     "conductivity": ("[mass] * [length] / [time] ** 3 / [temperature]", "W / m / K"),
     "heat_transfer_coefficient": ("[mass] / [time] ** 3 / [temperature]", "W / m ** 2 / K"),

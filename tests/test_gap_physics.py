@@ -165,10 +165,10 @@ def test_end_relief_matches_the_impedance_at_the_reference_frequency():
     """m_e s0^2 + c_e s0 = (m_a s0^2 + c s0) K(s0) at s0 = i sigma0 (the matching that defines
     m_e, c_e; numpy complex against the library's real split), and the paper's disc at
     100 000 rpm, 440 K: m_e / m_a = 0.1540, c_e / c = 0.1106 (l/D = 0.75)."""
-    l, r, beta, beta_z = 0.03, 0.02, 3676.0, 2451.0
+    length, r, beta, beta_z = 0.03, 0.02, 3676.0, 2451.0
     speed = ro.rad_s(100000)
-    mass, damping = (float(v) for v in end_relief(1.0, beta, speed, l, r, beta, beta_z, -1, 1))
-    expected = gap_reference.relieved(1.0, beta, beta, beta_z, speed, l, r, -1, 1)
+    mass, damping = (float(v) for v in end_relief(1.0, beta, speed, length, r, beta, beta_z, -1, 1))
+    expected = gap_reference.relieved(1.0, beta, beta, beta_z, speed, length, r, -1, 1)
     assert (mass, damping) == pytest.approx(expected, rel=1e-12)
     assert mass == pytest.approx(0.1540, abs=5e-5)
     assert damping / beta == pytest.approx(0.1106, abs=5e-5)

@@ -391,7 +391,8 @@ def test_import_ross_command(tmp_path, capsys):
     assert text.startswith("# Imported by rotor-opt import-ross from not_carried.toml")
     assert "# - approximated: ShaftElement 'shaft 2': tapered" in text
     assert in_process(capsys, "modes", out, "--speed", "1000")[0] == 0
-    status, _, err = in_process(capsys, "import-ross", DATA / "ross" / "features.toml", "--out", out)
+    status, _, err = in_process(capsys, "import-ross", DATA / "ross" / "features.toml",
+                                "--out", out)
     assert status == 2 and "--overwrite" in err and out.read_text() == text
     status, stdout, _ = in_process(capsys, "import-ross", DATA / "ross" / "features.toml", "--out",
                             out, "--overwrite", "--json")

@@ -60,7 +60,7 @@ def test_converged_state_matches_hand_computed_network(state):
     """At the converged gap temperature the network is linear: recompute every resistance, the
     friction power (eq. 8, since 500 < Re < 6667) and the Becker & Kaye Nusselt number (pure
     0.409 Ta_m^0.241 branch) by hand and solve it by series and parallel resistances."""
-    r, delta, l = GAP.radius, GAP.clearance, GAP.length
+    r, delta, length = GAP.radius, GAP.clearance, GAP.length
     t_gap = state.gap_temperature
     rho = 101325.0 / (287.05 * t_gap)
     mu = air.viscosity(t_gap)
@@ -69,7 +69,7 @@ def test_converged_state_matches_hand_computed_network(state):
     reynolds = rho * speed * r * delta / mu
     assert 500.0 < reynolds < 1e4 / 1.5
     f = 0.515 * (delta / r) ** 0.3 / math.sqrt(reynolds)
-    power = f * math.pi * rho * speed**3 * r**4 * l
+    power = f * math.pi * rho * speed**3 * r**4 * length
     mean_radius = r + delta / 2
     g = delta / r
     p_factor = 0.0571 * (1 - 0.652 * g) + 0.00056 / (1 - 0.652 * g)
@@ -80,14 +80,15 @@ def test_converged_state_matches_hand_computed_network(state):
     s = SPEC
     r_so, r_ho = s.stator_outer_radius, s.housing_outer_radius
     resistances = {
-        "gap_to_rotor": 1 / (h * 2 * math.pi * r * l),
-        "gap_to_stator": 1 / (h * 2 * math.pi * (r + delta) * l),
+        "gap_to_rotor": 1 / (h * 2 * math.pi * r * length),
+        "gap_to_stator": 1 / (h * 2 * math.pi * (r + delta) * length),
         "stator_to_housing": (math.log(r_so / (r + delta))
-                              / (2 * math.pi * s.stator_conductivity * l)
-                              + 1 / (s.contact_conductance * 2 * math.pi * r_so * l)
+                              / (2 * math.pi * s.stator_conductivity * length)
+                              + 1 / (s.contact_conductance * 2 * math.pi * r_so * length)
                               + math.log(r_ho / r_so)
                               / (2 * math.pi * s.housing_conductivity * s.housing_length)),
-        "rotor_to_housing": (math.log(r / s.shaft_radius) / (2 * math.pi * s.rotor_conductivity * l)
+        "rotor_to_housing": (math.log(r / s.shaft_radius)
+                             / (2 * math.pi * s.rotor_conductivity * length)
                              + 0.5 * (s.shaft_conduction_length
                                       / (s.shaft_conductivity * math.pi * s.shaft_radius**2)
                                       + s.bearing_thermal_resistance)),
