@@ -196,25 +196,45 @@ def test_open_end_relief_is_the_concentric_pattern():
                                           rel=1e-10)
 
 
-def test_tangential_damping_is_twice_the_long_pi_film_damper_of_ross():
-    """ROSS's SqueezeFilmDamper (geometry "end_seals": the long, sealed damper, pi film,
-    circular centred orbit) gives C = 12 pi mu L (R/c)^3 / ((2 + eps^2) (1 - eps^2)^{1/2});
-    the full 2 pi film carries twice the tangential force: our C_yy at rest, inertia off,
-    divided by the library's finite-gap laminar factor 2 (1 + g)^2 / (2 + g), times L, is
-    twice it (1e-12)."""
-    ross = pytest.importorskip("ross")
-    length, radius, clearance = 0.9 * 0.0254, 2.55 * 0.0254, 0.003 * 0.0254
+SFD_LENGTH, SFD_RADIUS, SFD_CLEARANCE = 0.9 * 0.0254, 2.55 * 0.0254, 0.003 * 0.0254
+
+
+def our_sfd_damping(eps, viscosity):
+    """Our C_yy of a long laminar film at rest, inertia off, divided by the library's
+    finite-gap laminar factor 2 (1 + g)^2 / (2 + g), times the length [N s/m]."""
+    g = SFD_CLEARANCE / SFD_RADIUS
+    f = float(friction.friction_coefficient(0.0, g))
+    ours = eccentric_coefficients(eps, SFD_RADIUS, SFD_CLEARANCE, 870.0, viscosity, 0.0, f, 0.0,
+                                  nodes=64, inertia=False)
+    return float(ours["C"][1, 1]) / (2 * (1 + g) ** 2 / (2 + g)) * SFD_LENGTH
+
+
+@pytest.mark.parametrize("eps", [0.2, 0.5])
+def test_tangential_damping_is_twice_the_long_pi_film_damper(eps):
+    """The long sealed squeeze-film damper with a pi film on a circular centred orbit
+    (San Andres, "Squeeze film dampers", notes; the formula ROSS 2.3's SqueezeFilmDamper uses
+    for geometry "end_seals"): C = 12 pi mu L (R/c)^3 / ((2 + eps^2) (1 - eps^2)^{1/2}). The
+    full 2 pi film carries twice the tangential force: our C_yy is twice it (1e-12: both are
+    closed forms, the quadrature of 64 nodes is exact to round-off here)."""
+    viscosity = 0.0277  # Pa s; any value: both sides are linear in it
+    closed = 12 * math.pi * viscosity * SFD_LENGTH * (SFD_RADIUS / SFD_CLEARANCE) ** 3 / (
+        (2 + eps ** 2) * math.sqrt(1 - eps ** 2))
+    assert our_sfd_damping(eps, viscosity) == pytest.approx(2 * closed, rel=1e-12)
+
+
+@pytest.mark.ross
+def test_tangential_damping_is_twice_rosss_long_pi_film_damper():
+    """(Needs ROSS: marker ross.) The same against ROSS 2.3's SqueezeFilmDamper itself."""
+    import ross
+
     for eps in (0.2, 0.5):
-        damper = ross.SqueezeFilmDamper(n=0, frequency=[1000.0], axial_length=length,
-                                        journal_radius=radius, radial_clearance=clearance,
+        damper = ross.SqueezeFilmDamper(n=0, frequency=[1000.0], axial_length=SFD_LENGTH,
+                                        journal_radius=SFD_RADIUS,
+                                        radial_clearance=SFD_CLEARANCE,
                                         eccentricity_ratio=eps, lubricant="ISOVG32",
                                         geometry="end_seals", cavitation=True)
-        mu, g = damper.lubricant, clearance / radius
-        f = float(friction.friction_coefficient(0.0, g))
-        ours = eccentric_coefficients(eps, radius, clearance, 870.0, mu, 0.0, f, 0.0,
-                                      nodes=64, inertia=False)
-        c_yy = float(ours["C"][1, 1]) / (2 * (1 + g) ** 2 / (2 + g)) * length
-        assert c_yy == pytest.approx(2 * damper.cxx[0], rel=1e-12)
+        assert our_sfd_damping(eps, damper.lubricant) == pytest.approx(2 * damper.cxx[0],
+                                                                       rel=1e-12)
 
 
 @pytest.mark.parametrize("eps", [0.3, 0.5])
