@@ -114,17 +114,22 @@ def output_layout(manifest, function, output):
     return next(o for o in manifest.data["layouts"][function]["outputs"] if o["name"] == output)
 
 
-@pytest.fixture(scope="module")
-def exported(tmp_path_factory):
-    root = tmp_path_factory.mktemp("codegen")
-    problem_file = write_toml(rotor_dict(), root / "rotor.toml")
+def export_rotor(data, root):
+    """A problem dict written to root/rotor.toml, exported to root/c and its example run: the
+    manifest, the problem, its reference model, the example's output, speed and parameters."""
+    problem_file = write_toml(data, root / "rotor.toml")
     out = root / "c"
     manifest = codegen.export(problem_file, out)
     problem = ro.load_problem(problem_file)
-    model = codegen.reference_model(problem)
     return SimpleNamespace(root=root, problem_file=problem_file, out=out, manifest=manifest,
-                           problem=problem, model=model, c=run_example(out),
-                           speed=manifest.example_speed, p=manifest.nominal_parameters)
+                           problem=problem, model=codegen.reference_model(problem),
+                           c=run_example(out), speed=manifest.example_speed,
+                           p=manifest.nominal_parameters)
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    return export_rotor(rotor_dict(), tmp_path_factory.mktemp("codegen"))
 
 
 def test_export_writes_a_documented_directory_and_compiles_without_warnings(exported):
