@@ -15,8 +15,10 @@ z = 0.025 * i; disc 120/25 mm x 20 mm at node 7; bearings at nodes 1 and 19):
   b0_cross_constant     isotropic k, c, constant kxy = -kyx = q (sign-convention demonstrator)
   b_cross_speed         kxy = -kyx = a * speed (2-point linear table) -> onset of instability
   c_speed_tables        5-point speed tables (anisotropic, cross-coupled K and C)
-  d_housing             ball bearing (n -> n_link) + PointMass housing + anisotropic O-ring to ground
-  iso_limit             a_anisotropic with kxx = kyy (isotropic limit, for rotor_opt's current model)
+  d_housing             ball bearing (n -> n_link) + PointMass housing + anisotropic O-ring
+                        to ground
+  iso_limit             a_anisotropic with kxx = kyy (isotropic limit, for rotor_opt's
+                        isotropic model)
   disc_rotor_bench      problems/disc_rotor.toml as mapped by bench_ross.py (check only)
 
 All numbers SI: m, kg, s, N, Pa, rad, rad/s. JSON floats are written by Python's json (repr of
@@ -153,7 +155,9 @@ def rotor_b():
               "(2-point table at 0 and 4000 rad/s, ROSS interpolates linearly and "
               "extrapolates); onset of forward instability near 1.9e3 rad/s")
     freq = [0.0, smax]
-    tab = lambda v: [v, v]
+
+    def tab(v):
+        return [v, v]
     r["bearings"] = [
         _brg(name, node, tab(3e5), tab(3e5), tab(100.0), tab(100.0),
              kxy=[0.0, CROSS_RATE * smax], kyx=[0.0, -CROSS_RATE * smax],
@@ -528,7 +532,7 @@ def check_rigid(rs):
     rho = STEEL["density"]
     sec = base["shaft_sections"][0]
     L, D = sec["length"], sec["outer_diameter"]
-    A, I = math.pi * D ** 2 / 4, math.pi * D ** 4 / 64
+    A, area_moment = math.pi * D ** 2 / 4, math.pi * D ** 4 / 64
     out = {"what": "rigid-shaft limit (E,G x f, damping removed), speed 0: 4 lowest ROSS wd "
                    "vs analytic undamped rigid rotor; error ~ 1/f (shaft flexibility)"}
     for f in (1e2, 1e3, 1e4):
@@ -547,7 +551,7 @@ def check_rigid(rs):
         zd = desc["discs"][0]["position"]
         mass = rho * A * L + disc.m
         S = rho * A * L ** 2 / 2 + disc.m * zd
-        J = rho * A * L ** 3 / 3 + rho * I * L + disc.m * zd ** 2 + disc.Id
+        J = rho * A * L ** 3 / 3 + rho * area_moment * L + disc.m * zd ** 2 + disc.Id
         Mrb = np.array([[mass, S], [S, J]])
         ana = []
         for key in ("kxx", "kyy"):
@@ -578,7 +582,9 @@ def check_housing_series(rs):
     r1 = build_ross(d, rs)
     s = rotor_d()
     kb = 5e6
-    ser = lambda ko: kb * ko / (kb + ko)
+
+    def ser(ko):  # bearing and O-ring in series
+        return kb * ko / (kb + ko)
     s["bearings"] = [_brg("bearing_a", 1, ser(2e5), ser(3e5), 0.0, 0.0),
                      _brg("bearing_b", 19, ser(2e5), ser(3e5), 0.0, 0.0)]
     s["point_masses"] = []
@@ -610,12 +616,15 @@ def check_housing_assembly(rs):
            "dof_layout": "independent model: shaft DOFs 0..125 as ROSS, housing h: x at "
                          "126+2h, y at 127+2h"}
     for sp in (0.0, 2000.0):
-        M = np.zeros((n, n)); K = np.zeros((n, n)); C = np.zeros((n, n)); G = np.zeros((n, n))
-        M[:n0, :n0] = bare.M(sp); K[:n0, :n0] = bare.K(sp); C[:n0, :n0] = bare.C(sp)
+        M, K, C, G = (np.zeros((n, n)) for _ in range(4))
+        M[:n0, :n0] = bare.M(sp)
+        K[:n0, :n0] = bare.K(sp)
+        C[:n0, :n0] = bare.C(sp)
         G[:n0, :n0] = bare.G()
         for h, p in enumerate(d["point_masses"]):
             hx = n0 + 2 * h
-            M[hx, hx] += p["mx"]; M[hx + 1, hx + 1] += p["my"]
+            M[hx, hx] += p["mx"]
+            M[hx + 1, hx + 1] += p["my"]
             ball = next(b for b in d["bearings"] if b["n_link"] == p["node"])
             ring = next(b for b in d["bearings"] if b["node"] == p["node"])
             cb, cr = ball["coefficients"], ring["coefficients"]
@@ -624,12 +633,14 @@ def check_housing_assembly(rs):
             s = [6 * ball["node"], 6 * ball["node"] + 1]
             hh = [hx, hx + 1]
             for A, B in ((K, Kb), (C, Cb)):
-                A[np.ix_(s, s)] += B; A[np.ix_(hh, hh)] += B
-                A[np.ix_(s, hh)] -= B; A[np.ix_(hh, s)] -= B
+                A[np.ix_(s, s)] += B
+                A[np.ix_(hh, hh)] += B
+                A[np.ix_(s, hh)] -= B
+                A[np.ix_(hh, s)] -= B
             K[np.ix_(hh, hh)] += np.array([[cr["kxx"], cr["kxy"]], [cr["kyx"], cr["kyy"]]])
             C[np.ix_(hh, hh)] += np.array([[cr["cxx"], cr["cxy"]], [cr["cyx"], cr["cyy"]]])
-        Z, I = np.zeros((n, n)), np.eye(n)
-        A = np.block([[Z, I], [-np.linalg.solve(M, K), -np.linalg.solve(M, C + sp * G)]])
+        Z, unit = np.zeros((n, n)), np.eye(n)
+        A = np.block([[Z, unit], [-np.linalg.solve(M, K), -np.linalg.solve(M, C + sp * G)]])
         ev = np.linalg.eigvals(A)
         ev = ev[(np.abs(ev) > 0.1) & (ev.imag > 0)]
         m = modal_at(full, sp, sparse_check=False)

@@ -2,7 +2,8 @@
 
     python benchmarks/run_all.py [--out benchmarks/results.txt] [--samples 1000] [--quick]
 
-bench_ross.py (skipped without ROSS: pip install -e '.[bench]'), bench_scaling.py,
+bench_ross.py (skipped without ROSS: pip install -e '.[bench]'), bench_campbell_floor.py
+(issue 11: where the general rotor's Campbell time goes; its ratios need ROSS), bench_scaling.py,
 bench_coldstart.py, bench_montecarlo.py (--samples per worker count; --quick: 20 samples and
 elements up to 160), bench_eccentric.py, bench_transient.py (issue 12: ROSS's time response,
 the paper rotor's run-up, growth with elements). Each runs in its own interpreter; its output
@@ -26,6 +27,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     samples = 20 if args.quick else args.samples
     runs = [["bench_ross.py"],
+            ["bench_campbell_floor.py"],
             ["bench_scaling.py"] + (["--elements", "20,40,80,160"] if args.quick else []),
             ["bench_coldstart.py"],
             ["bench_montecarlo.py", "--samples", str(samples)],
