@@ -30,25 +30,12 @@ import numpy as np
 
 import rotor_opt as ro
 from bench_ross import CAMPBELL_MODES, CAMPBELL_SPEEDS, general_disc_rotor
+from timing import interleaved
 from rotor_opt.campbell import structures_over
 from rotor_opt.reduced import branches, full_rqi_step, full_solver, reduction_basis
 
 REPEAT = 9
 TARGET = 5.0  # issue 11: ROSS time / rotor_opt time
-
-
-def interleaved(items, repeat=REPEAT):
-    """{name: shortest wall time [s]} of `repeat` rounds in which every item runs once in turn:
-    a burst of load on the shared machine then hits one round of every item, not all rounds
-    of one. Wall time, not CPU time: with more than one BLAS thread, OpenBLAS's waiting
-    threads count as CPU time of small solves (measured here: 2 threads doubled it)."""
-    best = dict.fromkeys(items, math.inf)
-    for _ in range(repeat):
-        for name, function in items.items():
-            start = time.perf_counter()
-            function()
-            best[name] = min(best[name], time.perf_counter() - start)
-    return best
 
 
 def counted_factorisations(function):
@@ -123,7 +110,7 @@ def main():
         items["ROSS"] = lambda: rotor.run_campbell(speeds, frequencies=2 * n_modes)
     for function in items.values():  # warm-up: first evaluations, ROSS's first-call setup
         function()
-    t = interleaved(items)
+    t = interleaved(items, REPEAT)
     factorised, t_lu = counted_factorisations(
         lambda: branches(structures, speeds, n_modes, solver=solver))
     per_lu = t_lu / factorised
