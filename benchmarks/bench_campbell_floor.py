@@ -64,7 +64,8 @@ def counted_factorisations(function):
 
 
 def reduced_state(W, structure, speed):
-    """The real state matrix (2m, 2m) of the Galerkin-projected model at `speed`."""
+    """The real state matrix (2m, 2m) of the Galerkin-projected model at `speed` (as the
+    continuation's first-speed solve builds it, rotor_opt.reduced)."""
     M, C, G, K, Cr = (W.T @ np.asarray(A) @ W for A in structure.stack())
     m = M.shape[0]
     Mi = np.linalg.inv(M)
@@ -85,7 +86,10 @@ def main():
     solver = full_solver(structure)
     found = branches(structures, speeds, n_modes, solver=solver)
     branch_count = found.eigenvalues.shape[1] + 1  # and the margin branch
-    W = reduction_basis(structure, branch_count, 4)
+    W = reduction_basis(structure, branch_count, 4)  # 4 extra modes: branches' real form
+    if W.shape[1] != found.basis_size:
+        raise SystemExit(f"bench_campbell_floor: basis of {W.shape[1]} vectors, branches used "
+                         f"{found.basis_size}: update the extra modes here to reduced.branches'")
     checks = sorted({0, len(speeds) // 2, len(speeds) - 1})
     states = [reduced_state(W, structure, w) for w in speeds]
 
